@@ -1,0 +1,1 @@
+//! build-fmu-pack (work in progress).

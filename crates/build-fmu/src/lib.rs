@@ -1,0 +1,1 @@
+//! build-fmu (work in progress).

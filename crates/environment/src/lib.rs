@@ -1,0 +1,1 @@
+//! environment (work in progress).

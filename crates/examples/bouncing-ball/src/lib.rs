@@ -1,0 +1,1 @@
+//! bouncing-ball (work in progress).

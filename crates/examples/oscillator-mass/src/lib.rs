@@ -1,0 +1,1 @@
+//! oscillator-mass (work in progress).

@@ -1,0 +1,1 @@
+//! oscillator-spring (work in progress).

@@ -1,0 +1,1 @@
+//! fmu-actuators (work in progress).

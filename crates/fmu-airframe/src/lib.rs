@@ -1,0 +1,1 @@
+//! fmu-airframe (work in progress).

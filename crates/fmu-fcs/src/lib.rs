@@ -1,0 +1,1 @@
+//! fmu-fcs (work in progress).

@@ -1,0 +1,1 @@
+//! fmu-gear (work in progress).
