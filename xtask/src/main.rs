@@ -1,1 +1,31 @@
-fn main() {}
+//! `cargo xtask <command>`: the project's automation.
+//!
+//! - `package [name]`: build and write `target/fmu/<Name>.fmu` for every FMU crate;
+//! - `test`: everything CI runs (cargo tests, packaging, Python importers);
+//! - `run <scenario>`: run a scenario through the co-simulation master;
+//! - `bench`: criterion benchmarks.
+
+mod fmus;
+mod package;
+
+use std::process::ExitCode;
+
+fn usage() -> ExitCode {
+    eprintln!("usage: cargo xtask <package [name] | test | run <scenario> | bench>");
+    ExitCode::from(2)
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let r = match args.first().map(String::as_str) {
+        Some("package") => package::package(args.get(1).map(String::as_str)).map(|_| ()),
+        _ => return usage(),
+    };
+    match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

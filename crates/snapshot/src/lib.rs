@@ -279,7 +279,12 @@ mod tests {
         last: Option<f64>,
         table_not_state: u8,
     }
-    impl_snapshot!(Outer { inner, hist, mode, last });
+    impl_snapshot!(Outer {
+        inner,
+        hist,
+        mode,
+        last
+    });
 
     #[test]
     fn round_trip_is_bit_exact() {

@@ -1,0 +1,321 @@
+//! Filter approximations of a control-surface actuator: first- or second-order
+//! dynamics with a rate limit and position limits.
+//!
+//! Units: the position `x` is the surface deflection in rad (sign conventions of
+//! `docs/interfaces.md`), the rate in rad/s.
+//!
+//! * First order: ẋ = sat_R((c − x)/τ), c = clamp(command, min, max). The step is
+//!   the exact solution for a command held over the step: a constant-rate
+//!   segment while |c − x| > R·τ, then the exponential tail. It is therefore
+//!   independent of the step size.
+//! * Second order: ẍ = ω_n²(c − x) − 2ζω_n ẋ with |ẋ| ≤ R. The linear part is
+//!   advanced with its exact transition matrix (computed once per step size and
+//!   cached); the rate limit is applied after each step, which is accurate for
+//!   the sub-steps the [`crate::ActuatorSystem`] uses (≤ 25 µs ≪ 1/ω_n).
+#![forbid(unsafe_code)]
+
+/// Dynamics of a filter actuator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FilterOrder {
+    /// First-order lag.
+    First {
+        /// Time constant τ, s (bandwidth 1/τ rad/s).
+        time_constant: f64,
+    },
+    /// Second-order system.
+    Second {
+        /// Natural frequency ω_n, rad/s.
+        natural_frequency: f64,
+        /// Damping ratio ζ, –.
+        damping: f64,
+    },
+}
+
+/// Parameters of a filter actuator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FilterParams {
+    /// First- or second-order dynamics.
+    pub order: FilterOrder,
+    /// Rate limit R, rad/s (use `f64::INFINITY` for none).
+    pub rate_limit: f64,
+    /// Lower position limit, rad.
+    pub min: f64,
+    /// Upper position limit, rad.
+    pub max: f64,
+}
+
+/// A filter actuator: parameters plus its run-time state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceActuator {
+    /// Parameters (not part of the snapshot).
+    pub params: FilterParams,
+    /// Position, rad.
+    x: f64,
+    /// Rate, rad/s.
+    v: f64,
+    /// Step size the cached transition matrix belongs to (cache, not state).
+    cache_h: f64,
+    /// Cached transition matrix of the second-order linear part (row-major).
+    phi: [f64; 4],
+}
+snapshot::impl_snapshot!(SurfaceActuator { x, v });
+
+impl SurfaceActuator {
+    /// A new actuator at rest at the position `x0` (clamped to the limits).
+    pub fn new(params: FilterParams, x0: f64) -> Self {
+        Self {
+            params,
+            x: x0.clamp(params.min, params.max),
+            v: 0.0,
+            cache_h: f64::NAN,
+            phi: [1.0, 0.0, 0.0, 1.0],
+        }
+    }
+
+    /// Put the actuator at rest at `x0` (trim).
+    pub fn trim(&mut self, x0: f64) {
+        self.x = x0.clamp(self.params.min, self.params.max);
+        self.v = 0.0;
+    }
+
+    /// Position, rad.
+    pub fn position(&self) -> f64 {
+        self.x
+    }
+
+    /// Rate, rad/s.
+    pub fn rate(&self) -> f64 {
+        self.v
+    }
+
+    /// Advance by `h` seconds with the command `cmd` (rad) held over the step.
+    pub fn step(&mut self, cmd: f64, h: f64) {
+        let p = self.params;
+        let c = cmd.clamp(p.min, p.max);
+        match p.order {
+            FilterOrder::First { time_constant } => {
+                let (x, v) = first_order_exact(self.x, c, time_constant, p.rate_limit, h);
+                self.x = x;
+                self.v = v;
+            }
+            FilterOrder::Second {
+                natural_frequency,
+                damping,
+            } => {
+                if self.cache_h.to_bits() != h.to_bits() {
+                    self.phi = second_order_transition(natural_frequency, damping, h);
+                    self.cache_h = h;
+                }
+                let z = self.x - c;
+                let v0 = self.v;
+                let mut z1 = self.phi[0] * z + self.phi[1] * v0;
+                let mut v1 = self.phi[2] * z + self.phi[3] * v0;
+                if v1.abs() > p.rate_limit {
+                    // Rate-limited: move at the limit (trapezoidal position update).
+                    v1 = v1.clamp(-p.rate_limit, p.rate_limit);
+                    z1 = z + 0.5 * (v0.clamp(-p.rate_limit, p.rate_limit) + v1) * h;
+                }
+                self.x = c + z1;
+                self.v = v1;
+            }
+        }
+        if self.x <= p.min {
+            self.x = p.min;
+            self.v = self.v.max(0.0);
+        } else if self.x >= p.max {
+            self.x = p.max;
+            self.v = self.v.min(0.0);
+        }
+    }
+}
+
+/// Exact solution of ẋ = sat_R((c − x)/τ) over `h` for constant `c`.
+/// Returns the position and the rate at the end of the step.
+pub fn first_order_exact(x: f64, c: f64, tau: f64, rate: f64, h: f64) -> (f64, f64) {
+    let mut e = c - x;
+    let mut x = x;
+    let mut t = h;
+    let band = rate * tau;
+    if e.abs() > band {
+        let s = e.signum();
+        let t_sat = (e.abs() - band) / rate;
+        if t <= t_sat {
+            return (x + s * rate * t, s * rate);
+        }
+        x += s * rate * t_sat;
+        t -= t_sat;
+        e = s * band;
+    }
+    let _ = x;
+    let e1 = e * (-t / tau).exp();
+    (c - e1, e1 / tau)
+}
+
+/// Transition matrix exp(A·h) of A = [[0, 1], [−ω², −2ζω]] (row-major),
+/// from exp(Ah) = e^{sh}[(C − sS)I + S·A] with s = −ζω, q² = ω²(ζ² − 1),
+/// C = cosh(qh) (cos for q² < 0), S = sinh(qh)/q (sin/q; h for q = 0).
+pub fn second_order_transition(w: f64, zeta: f64, h: f64) -> [f64; 4] {
+    let s = -zeta * w;
+    let q2 = w * w * (zeta * zeta - 1.0);
+    let (c, sn) = if q2 > 1e-12 * w * w {
+        let q = q2.sqrt();
+        ((q * h).cosh(), (q * h).sinh() / q)
+    } else if q2 < -1e-12 * w * w {
+        let q = (-q2).sqrt();
+        ((q * h).cos(), (q * h).sin() / q)
+    } else {
+        (1.0, h)
+    };
+    let e = (s * h).exp();
+    let d = c - s * sn;
+    [e * d, e * sn, e * sn * (-w * w), e * (d + sn * (-2.0 * zeta * w))]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn first(tau: f64, rate: f64) -> FilterParams {
+        FilterParams {
+            order: FilterOrder::First { time_constant: tau },
+            rate_limit: rate,
+            min: -0.5,
+            max: 0.5,
+        }
+    }
+
+    /// Gain and phase (rad) of the response to a unit-amplitude sine at `w`,
+    /// by correlation over whole periods after a settling time.
+    pub(crate) fn freq_response(mut sys: impl FnMut(f64, f64) -> f64, w: f64, amp: f64, h: f64) -> (f64, f64) {
+        let period = 2.0 * PI / w;
+        let settle = (10.0 * period).max(2.0);
+        let n_per = 10.0;
+        let mut t = 0.0;
+        while t < settle {
+            sys(amp * (w * t).sin(), h);
+            t += h;
+        }
+        let (mut a, mut b) = (0.0, 0.0);
+        let n = (n_per * period / h).round() as usize;
+        for _ in 0..n {
+            let y = sys(amp * (w * t).sin(), h);
+            t += h;
+            a += y * (w * t).sin();
+            b += y * (w * t).cos();
+        }
+        let scale = 2.0 / n as f64;
+        let (a, b) = (a * scale, b * scale);
+        ((a * a + b * b).sqrt() / amp, b.atan2(a))
+    }
+
+    #[test]
+    fn first_order_small_step_is_the_closed_form() {
+        // τ = 0.05 s, step 0.01 rad, rate limit 1 rad/s (not reached: 0.01/0.05 = 0.2 rad/s).
+        let mut a = SurfaceActuator::new(first(0.05, 1.0), 0.0);
+        let h = 0.001;
+        for k in 1..=300 {
+            a.step(0.01, h);
+            let t = k as f64 * h;
+            let expect = 0.01 * (1.0 - (-t / 0.05).exp());
+            assert!((a.position() - expect).abs() < 1e-12, "t={t}");
+        }
+    }
+
+    #[test]
+    fn first_order_large_step_moves_at_the_rate_limit_then_exponentially() {
+        // Step 0.4 rad, τ = 0.05 s, R = 1 rad/s: constant rate until |e| = Rτ = 0.05 rad,
+        // i.e. for t_s = 0.35 s, then e = 0.05·exp(−(t − t_s)/τ).
+        let mut a = SurfaceActuator::new(first(0.05, 1.0), 0.0);
+        let h = 0.003; // deliberately not a divisor of t_s
+        let mut t = 0.0;
+        let mut max_rate: f64 = 0.0;
+        while t < 0.6 {
+            let x0 = a.position();
+            a.step(0.4, h);
+            t += h;
+            max_rate = max_rate.max((a.position() - x0) / h);
+            let expect = if t <= 0.35 { t } else { 0.4 - 0.05 * (-(t - 0.35) / 0.05).exp() };
+            assert!((a.position() - expect).abs() < 1e-12, "t={t}");
+        }
+        assert!((max_rate - 1.0).abs() < 1e-9, "rate {max_rate}");
+    }
+
+    #[test]
+    fn first_order_bandwidth_is_one_over_tau() {
+        let tau = 0.05;
+        let mut a = SurfaceActuator::new(first(tau, 10.0), 0.0);
+        let (g, ph) = freq_response(
+            |u, h| {
+                a.step(u, h);
+                a.position()
+            },
+            1.0 / tau,
+            0.01,
+            1e-4,
+        );
+        // Exact: |G| = 1/√2, phase −45°; tolerance covers the sampled-input hold (h/τ = 0.2 %).
+        assert!((g - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.005, "gain {g}");
+        assert!((ph.to_degrees() + 45.0).abs() < 0.5, "phase {}", ph.to_degrees());
+    }
+
+    #[test]
+    fn second_order_step_and_resonance_match_the_closed_form() {
+        let (w, z) = (30.0, 0.6);
+        let p = FilterParams {
+            order: FilterOrder::Second {
+                natural_frequency: w,
+                damping: z,
+            },
+            rate_limit: 100.0,
+            min: -1.0,
+            max: 1.0,
+        };
+        let mut a = SurfaceActuator::new(p, 0.0);
+        let h = 1e-3;
+        let wd = w * (1.0 - z * z).sqrt();
+        for k in 1..=1000 {
+            a.step(0.02, h);
+            let t = k as f64 * h;
+            let expect = 0.02 * (1.0 - (-z * w * t).exp() * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin()));
+            assert!((a.position() - expect).abs() < 1e-12, "t={t}");
+        }
+        let mut a = SurfaceActuator::new(p, 0.0);
+        let (g, ph) = freq_response(
+            |u, h| {
+                a.step(u, h);
+                a.position()
+            },
+            w,
+            0.01,
+            1e-4,
+        );
+        // |G(jω_n)| = 1/(2ζ), phase −90°.
+        assert!((g - 1.0 / (2.0 * z)).abs() < 0.01 / (2.0 * z), "gain {g}");
+        assert!((ph.to_degrees() + 90.0).abs() < 1.0, "phase {}", ph.to_degrees());
+    }
+
+    #[test]
+    fn second_order_respects_rate_and_position_limits() {
+        let p = FilterParams {
+            order: FilterOrder::Second {
+                natural_frequency: 40.0,
+                damping: 0.4,
+            },
+            rate_limit: 0.5,
+            min: -0.2,
+            max: 0.3,
+        };
+        let mut a = SurfaceActuator::new(p, 0.0);
+        let mut max_rate: f64 = 0.0;
+        for k in 0..4000 {
+            let cmd = if k < 2000 { 1.0 } else { -1.0 };
+            a.step(cmd, 5e-4);
+            max_rate = max_rate.max(a.rate().abs());
+            assert!(a.position() >= -0.2 && a.position() <= 0.3);
+        }
+        assert!(max_rate <= 0.5 + 1e-12);
+        assert!((max_rate - 0.5).abs() < 1e-9, "the limit is reached: {max_rate}");
+        assert!((a.position() + 0.2).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,510 @@
+//! Data-driven aerodynamic coefficient build-up.
+//!
+//! Each of the six coefficients (CL, CD, CY in wind axes; Cl, Cm, Cn in body axes
+//! about the moment reference point) is a sum of [`Term`]s. A term is a table over
+//! any of the [`Var`] inputs (alpha, beta, Mach, Reynolds number, altitude, flap,
+//! slat, each surface deflection, gear position, non-dimensional rates, h/b),
+//! multiplied by zero or more further variables (e.g. `Cm_q(mach) · q̂`, or a gear
+//! increment `ΔCD_gear · gear`).
+//!
+//! Ground effect (physics.md §4) scales the total lift by ζ_L and the induced drag
+//! `k_i·CL²` by ζ_D: `CD_IGE = CD_OGE − (1 − ζ_D)·k_i·CL_OGE²`, `CL_IGE = ζ_L·CL_OGE`.
+//!
+//! Forces follow physics.md §3.6: `F^b = C_bw·[−D, Y, −L]`; moments are
+//! `q̄·S·(b, c̄, b)·(Cl, Cm, Cn)` about the reference point, and [`AeroModel::loads`]
+//! moves them to the centre of gravity.
+
+use crate::table::Table;
+
+/// An input the aerodynamic tables can depend on. Angles in rad, heights in m.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Var {
+    /// Angle of attack α (rad).
+    Alpha,
+    /// Sideslip β (rad).
+    Beta,
+    /// |β| (rad), for symmetric drag terms.
+    AbsBeta,
+    /// Mach number.
+    Mach,
+    /// Reynolds number on the reference chord.
+    Reynolds,
+    /// Geometric altitude above mean sea level (m).
+    Altitude,
+    /// Flap deflection (rad), also the high-lift configuration axis.
+    Flap,
+    /// Slat deflection (rad).
+    Slat,
+    /// Elevator deflection (rad, trailing edge down positive).
+    Elevator,
+    /// Stabiliser incidence (rad, leading edge up = nose-down trim is negative).
+    Stabilizer,
+    /// Left aileron (rad, trailing edge down positive).
+    AileronLeft,
+    /// Right aileron (rad, trailing edge down positive).
+    AileronRight,
+    /// Rudder (rad, trailing edge left positive).
+    Rudder,
+    /// Spoiler deflection (rad, up positive), symmetric.
+    Spoiler,
+    /// Landing-gear extension (0 retracted … 1 down).
+    Gear,
+    /// Non-dimensional roll rate p·b/(2V).
+    PHat,
+    /// Non-dimensional pitch rate q·c̄/(2V).
+    QHat,
+    /// Non-dimensional yaw rate r·b/(2V).
+    RHat,
+    /// Non-dimensional rate of change of α: α̇·c̄/(2V).
+    AlphaDotHat,
+    /// Height of the wing above the runway over the span, h/b.
+    HOverB,
+}
+
+impl Var {
+    /// Every variable with its name in the data files.
+    pub const ALL: [(Var, &'static str); 20] = [
+        (Var::Alpha, "alpha"),
+        (Var::Beta, "beta"),
+        (Var::AbsBeta, "abs_beta"),
+        (Var::Mach, "mach"),
+        (Var::Reynolds, "reynolds"),
+        (Var::Altitude, "altitude"),
+        (Var::Flap, "flap"),
+        (Var::Slat, "slat"),
+        (Var::Elevator, "elevator"),
+        (Var::Stabilizer, "stabilizer"),
+        (Var::AileronLeft, "aileron_left"),
+        (Var::AileronRight, "aileron_right"),
+        (Var::Rudder, "rudder"),
+        (Var::Spoiler, "spoiler"),
+        (Var::Gear, "gear"),
+        (Var::PHat, "p_hat"),
+        (Var::QHat, "q_hat"),
+        (Var::RHat, "r_hat"),
+        (Var::AlphaDotHat, "alpha_dot_hat"),
+        (Var::HOverB, "h_over_b"),
+    ];
+
+    /// Parse a data-file name (see [`Var::ALL`]).
+    pub fn from_name(s: &str) -> Option<Var> {
+        Var::ALL.iter().find(|(_, n)| *n == s).map(|(v, _)| *v)
+    }
+
+    /// The data-file name.
+    pub fn name(self) -> &'static str {
+        Var::ALL
+            .iter()
+            .find(|(v, _)| *v == self)
+            .map(|(_, n)| *n)
+            .unwrap_or("?")
+    }
+}
+
+/// All inputs of one aerodynamic evaluation (SI, rad).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct AeroInputs {
+    /// Angle of attack (rad).
+    pub alpha: f64,
+    /// Sideslip (rad).
+    pub beta: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Reynolds number on c̄.
+    pub reynolds: f64,
+    /// Altitude (m).
+    pub altitude: f64,
+    /// Flap (rad).
+    pub flap: f64,
+    /// Slat (rad).
+    pub slat: f64,
+    /// Elevator (rad).
+    pub elevator: f64,
+    /// Stabiliser (rad).
+    pub stabilizer: f64,
+    /// Left aileron (rad).
+    pub aileron_left: f64,
+    /// Right aileron (rad).
+    pub aileron_right: f64,
+    /// Rudder (rad).
+    pub rudder: f64,
+    /// Spoiler (rad).
+    pub spoiler: f64,
+    /// Gear extension 0…1.
+    pub gear: f64,
+    /// p·b/(2V).
+    pub p_hat: f64,
+    /// q·c̄/(2V).
+    pub q_hat: f64,
+    /// r·b/(2V).
+    pub r_hat: f64,
+    /// α̇·c̄/(2V).
+    pub alpha_dot_hat: f64,
+    /// Wing height above the runway over span (large when far from the ground).
+    pub h_over_b: f64,
+}
+
+impl AeroInputs {
+    /// Value of one variable.
+    pub fn get(&self, v: Var) -> f64 {
+        match v {
+            Var::Alpha => self.alpha,
+            Var::Beta => self.beta,
+            Var::AbsBeta => self.beta.abs(),
+            Var::Mach => self.mach,
+            Var::Reynolds => self.reynolds,
+            Var::Altitude => self.altitude,
+            Var::Flap => self.flap,
+            Var::Slat => self.slat,
+            Var::Elevator => self.elevator,
+            Var::Stabilizer => self.stabilizer,
+            Var::AileronLeft => self.aileron_left,
+            Var::AileronRight => self.aileron_right,
+            Var::Rudder => self.rudder,
+            Var::Spoiler => self.spoiler,
+            Var::Gear => self.gear,
+            Var::PHat => self.p_hat,
+            Var::QHat => self.q_hat,
+            Var::RHat => self.r_hat,
+            Var::AlphaDotHat => self.alpha_dot_hat,
+            Var::HOverB => self.h_over_b,
+        }
+    }
+}
+
+/// One additive term of a coefficient: `table(inputs) · Π multiply`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Term {
+    /// Name for messages (e.g. `"CL_basic"`).
+    pub name: String,
+    /// Table axes, in table order.
+    pub inputs: Vec<Var>,
+    /// Variables the table value is multiplied by.
+    pub multiply: Vec<Var>,
+    /// The table (dimension = `inputs.len()`).
+    pub table: Table,
+}
+
+impl Term {
+    /// Evaluate the term.
+    pub fn eval(&mut self, x: &AeroInputs) -> f64 {
+        let mut args = [0.0; crate::table::MAX_DIMS];
+        for (a, v) in args.iter_mut().zip(&self.inputs) {
+            *a = x.get(*v);
+        }
+        let mut y = self.table.eval(&args[..self.inputs.len()]);
+        for v in &self.multiply {
+            y *= x.get(*v);
+        }
+        y
+    }
+}
+
+/// Ground-effect model (physics.md §4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GroundEffectModel {
+    /// No ground effect.
+    None,
+    /// Wieselsberger: σ = (1 − 1.32 h/b)/(1.05 + 7.4 h/b), ζ_D = 1 − σ (physics.md §4.1).
+    Wieselsberger,
+    /// Phillips & Hunsaker small-angle correlations (physics.md §4.3).
+    PhillipsHunsaker,
+    /// McCormick: ζ_D = (16 h/b)²/(1 + (16 h/b)²) (physics.md §4.2).
+    McCormick,
+}
+
+/// Ground-effect parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GroundEffect {
+    /// Model.
+    pub model: GroundEffectModel,
+    /// Wing aspect ratio R_A.
+    pub aspect_ratio: f64,
+    /// Wing taper ratio R_T.
+    pub taper_ratio: f64,
+    /// Induced-drag factor k_i of the OGE polar (CD_i = k_i·CL²).
+    pub induced_k: f64,
+    /// Lift-curve slope of the wing section (rad⁻¹), for the lift factor of the
+    /// Wieselsberger and McCormick models; 2π by default (thin-aerofoil theory).
+    pub section_lift_slope: f64,
+}
+
+impl Default for GroundEffect {
+    fn default() -> Self {
+        Self {
+            model: GroundEffectModel::None,
+            aspect_ratio: 9.5,
+            taper_ratio: 0.24,
+            induced_k: 0.0,
+            section_lift_slope: 2.0 * std::f64::consts::PI,
+        }
+    }
+}
+
+impl GroundEffect {
+    /// Ratios (ζ_L, ζ_D) at height ratio h/b (clamped to ≥ 0.01, physics.md §4).
+    ///
+    /// For Wieselsberger and McCormick, which give only the drag ratio, the lift
+    /// ratio follows from lifting-line theory: ground effect raises the effective
+    /// aspect ratio to R_A/ζ_D, so the lift-curve slope a = a0/(1 + a0/(π e R_A))
+    /// rises by ζ_L = (1 + κ)/(1 + ζ_D κ) with κ = a0/(π e R_A) = a0·k_i (k_i is the
+    /// polar's induced-drag factor 1/(π e R_A)). For the A320 numbers this
+    /// gives ζ_L ≈ 1.11 at h/b = 0.1, against 1.127 in the JSBSim kCLge table quoted
+    /// in physics.md §4.1.
+    pub fn factors(&self, h_over_b: f64) -> (f64, f64) {
+        let hb = h_over_b.max(0.01);
+        let from_drag = |zd: f64| {
+            let kappa = self.section_lift_slope * self.induced_k;
+            ((1.0 + kappa) / (1.0 + zd * kappa), zd)
+        };
+        match self.model {
+            GroundEffectModel::None => (1.0, 1.0),
+            GroundEffectModel::Wieselsberger => {
+                if hb >= 0.8 {
+                    // The JSBSim table (physics.md §4.1) reaches 1.0 at h/b = 0.8.
+                    return (1.0, 1.0);
+                }
+                let sigma = ((1.0 - 1.32 * hb) / (1.05 + 7.4 * hb)).max(0.0);
+                from_drag((1.0 - sigma).clamp(0.0, 1.0))
+            }
+            GroundEffectModel::McCormick => {
+                let x = (16.0 * hb).powi(2);
+                from_drag(x / (1.0 + x))
+            }
+            GroundEffectModel::PhillipsHunsaker => {
+                let ra = self.aspect_ratio;
+                let rt = self.taper_ratio;
+                let dd = 1.0 - 0.157 * (rt.powf(0.775) - 0.373) * (ra.powf(0.417) - 1.27);
+                let zd = 1.0
+                    - dd * (-4.74 * hb.powf(0.814)).exp()
+                    - hb * hb * (-3.88 * hb.powf(0.758)).exp();
+                let dl = 1.0 - 2.25 * (rt.powf(0.00273) - 0.997) * (ra.powf(0.717) + 13.6);
+                let zl = 1.0
+                    + dl * 288.0 * hb.powf(0.787) * (-9.14 * hb.powf(0.327)).exp() / ra.powf(0.882);
+                (zl, zd.clamp(0.0, 1.0))
+            }
+        }
+    }
+}
+
+/// Reference geometry of the coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reference {
+    /// Reference (wing) area S (m²).
+    pub area: f64,
+    /// Span b (m).
+    pub span: f64,
+    /// Mean aerodynamic chord c̄ (m).
+    pub chord: f64,
+    /// Moment reference point in the structural frame R (m).
+    pub moment_point: [f64; 3],
+    /// Lower bound on V in the non-dimensional rates (m/s).
+    pub min_airspeed: f64,
+}
+
+/// The six coefficients of one evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Coefficients {
+    /// Lift coefficient (in ground effect if active).
+    pub cl: f64,
+    /// Drag coefficient.
+    pub cd: f64,
+    /// Side-force coefficient (wind axes).
+    pub cy: f64,
+    /// Rolling-moment coefficient.
+    pub c_roll: f64,
+    /// Pitching-moment coefficient.
+    pub cm: f64,
+    /// Yawing-moment coefficient.
+    pub cn: f64,
+}
+
+/// The aerodynamic model: reference geometry, term lists and ground effect.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AeroModel {
+    /// Reference geometry.
+    pub reference: Reference,
+    /// Lift terms.
+    pub cl: Vec<Term>,
+    /// Drag terms.
+    pub cd: Vec<Term>,
+    /// Side-force terms.
+    pub cy: Vec<Term>,
+    /// Rolling-moment terms.
+    pub c_roll: Vec<Term>,
+    /// Pitching-moment terms.
+    pub cm: Vec<Term>,
+    /// Yawing-moment terms.
+    pub cn: Vec<Term>,
+    /// Ground effect.
+    pub ground_effect: GroundEffect,
+}
+
+fn sum(terms: &mut [Term], x: &AeroInputs) -> f64 {
+    terms.iter_mut().map(|t| t.eval(x)).sum()
+}
+
+impl AeroModel {
+    /// A model with no terms (all coefficients zero).
+    pub fn empty(reference: Reference) -> Self {
+        Self {
+            reference,
+            cl: Vec::new(),
+            cd: Vec::new(),
+            cy: Vec::new(),
+            c_roll: Vec::new(),
+            cm: Vec::new(),
+            cn: Vec::new(),
+            ground_effect: GroundEffect::default(),
+        }
+    }
+
+    /// Evaluate the coefficients (ground effect applied).
+    pub fn coefficients(&mut self, x: &AeroInputs) -> Coefficients {
+        let cl_oge = sum(&mut self.cl, x);
+        let mut cd = sum(&mut self.cd, x);
+        let (zl, zd) = self.ground_effect.factors(x.h_over_b);
+        cd -= (1.0 - zd) * self.ground_effect.induced_k * cl_oge * cl_oge;
+        Coefficients {
+            cl: zl * cl_oge,
+            cd,
+            cy: sum(&mut self.cy, x),
+            c_roll: sum(&mut self.c_roll, x),
+            cm: sum(&mut self.cm, x),
+            cn: sum(&mut self.cn, x),
+        }
+    }
+
+    /// Non-dimensional rates (p̂, q̂, r̂, α̇̂) for airspeed `v` (floored at `min_airspeed`).
+    pub fn hat_rates(&self, v: f64, pqr: [f64; 3], alpha_dot: f64) -> [f64; 4] {
+        let v = v.max(self.reference.min_airspeed).max(1e-9);
+        let b2v = self.reference.span / (2.0 * v);
+        let c2v = self.reference.chord / (2.0 * v);
+        [pqr[0] * b2v, pqr[1] * c2v, pqr[2] * b2v, alpha_dot * c2v]
+    }
+
+    /// Body-axis force and moment about the CG from the coefficients.
+    ///
+    /// `qbar` is the dynamic pressure (Pa); `cg` the CG position in R (m).
+    pub fn loads(
+        &self,
+        c: &Coefficients,
+        qbar: f64,
+        alpha: f64,
+        beta: f64,
+        cg: [f64; 3],
+    ) -> ([f64; 3], [f64; 3]) {
+        let r = &self.reference;
+        let qs = qbar * r.area;
+        let (d, y, l) = (qs * c.cd, qs * c.cy, qs * c.cl);
+        let (ca, sa, cb, sb) = (alpha.cos(), alpha.sin(), beta.cos(), beta.sin());
+        // F^b = C_bw [−D, Y, −L], C_bw = C_wbᵀ (physics.md §3.6).
+        let wx = -d;
+        let wy = y;
+        let wz = -l;
+        let f = [
+            ca * cb * wx - ca * sb * wy - sa * wz,
+            sb * wx + cb * wy,
+            sa * cb * wx - sa * sb * wy + ca * wz,
+        ];
+        let m_ref = [
+            qs * r.span * c.c_roll,
+            qs * r.chord * c.cm,
+            qs * r.span * c.cn,
+        ];
+        // Transfer to the CG: M_cg = M_ref + (r_ref − r_cg) × F.
+        let d_r = [
+            r.moment_point[0] - cg[0],
+            r.moment_point[1] - cg[1],
+            r.moment_point[2] - cg[2],
+        ];
+        let m = [
+            m_ref[0] + d_r[1] * f[2] - d_r[2] * f[1],
+            m_ref[1] + d_r[2] * f[0] - d_r[0] * f[2],
+            m_ref[2] + d_r[0] * f[1] - d_r[1] * f[0],
+        ];
+        (f, m)
+    }
+
+    /// Read and clear the clamping flags of every table; returns the names of the
+    /// terms whose tables were evaluated outside their axes.
+    pub fn take_clamped(&mut self) -> Vec<String> {
+        let mut out = Vec::new();
+        for list in [
+            &mut self.cl,
+            &mut self.cd,
+            &mut self.cy,
+            &mut self.c_roll,
+            &mut self.cm,
+            &mut self.cn,
+        ] {
+            for t in list.iter_mut() {
+                if t.table.take_clamped() {
+                    out.push(t.name.clone());
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ground_effect_numbers_match_physics_md() {
+        let mut g = GroundEffect {
+            model: GroundEffectModel::Wieselsberger,
+            aspect_ratio: 9.5,
+            taper_ratio: 0.24,
+            induced_k: 0.039,
+            ..Default::default()
+        };
+        // physics.md §4.1: h/b 0.10 → 0.515, 0.15 → 0.629, 0.20 → 0.709.
+        for (hb, zd) in [(0.10, 0.515), (0.15, 0.629), (0.20, 0.709)] {
+            assert!((g.factors(hb).1 - zd).abs() < 1.5e-3, "{hb}");
+        }
+        let zl = g.factors(0.1).0;
+        assert!(zl > 1.08 && zl < 1.15, "{zl}");
+        g.model = GroundEffectModel::PhillipsHunsaker;
+        // physics.md §4.3 example table (R_A 9.5, R_T 0.24).
+        for (hb, zd, zl) in [
+            (0.05, 0.332, 1.125),
+            (0.10, 0.508, 1.090),
+            (0.5, 0.907, 1.016),
+        ] {
+            let (l, d) = g.factors(hb);
+            assert!(
+                (d - zd).abs() < 2e-3 && (l - zl).abs() < 2e-3,
+                "{hb}: {l} {d}"
+            );
+        }
+        g.model = GroundEffectModel::McCormick;
+        assert!((g.factors(0.1).1 - 0.719).abs() < 2e-3);
+    }
+
+    #[test]
+    fn loads_rotate_wind_to_body() {
+        let r = Reference {
+            area: 2.0,
+            span: 1.0,
+            chord: 1.0,
+            moment_point: [0.0; 3],
+            min_airspeed: 0.1,
+        };
+        let m = AeroModel::empty(r);
+        let c = Coefficients {
+            cl: 1.0,
+            cd: 0.1,
+            ..Default::default()
+        };
+        let a = 0.1f64;
+        let (f, _) = m.loads(&c, 10.0, a, 0.0, [0.0; 3]);
+        // Lift perpendicular to the airflow, drag opposite to it.
+        let vhat = [a.cos(), 0.0, a.sin()];
+        let drag = -(f[0] * vhat[0] + f[2] * vhat[2]);
+        assert!((drag - 2.0).abs() < 1e-12);
+        assert!(((f[0] * f[0] + f[2] * f[2]) - (4.0 + 400.0)).abs() < 1e-9);
+    }
+}

@@ -1,0 +1,884 @@
+//! Scenario files (TOML): which FMUs, their parameters, the connections, the stepping policy,
+//! the stop condition and the outputs. See the crate README for the format.
+//!
+//! Everything that can be checked without the FMUs is checked at load time, and every error
+//! names the file, the line and the field. Names of variables are checked against the FMUs by
+//! [`crate::Simulation::new`].
+#![forbid(unsafe_code)]
+
+use std::collections::{BTreeMap, HashSet};
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::error::{Error, Location, io_err};
+use crate::expr::{Condition, VarRef};
+use crate::model_description::closest;
+
+/// How FMUs exchange values between macro steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coupling {
+    /// Sequential: each FMU steps with the newest outputs of the FMUs before it in `order`.
+    GaussSeidel,
+    /// Parallel: all FMUs step with the outputs of the previous macro step, then exchange.
+    Jacobi,
+}
+
+impl Coupling {
+    /// The scenario-file spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Coupling::GaussSeidel => "gauss-seidel",
+            Coupling::Jacobi => "jacobi",
+        }
+    }
+}
+
+/// Macro-step policy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepPolicy {
+    /// Always `size` (the last step may be shorter to end exactly at `stop_time`).
+    Fixed,
+    /// `size`, reduced (down to `min_size`) when a `refine_when` condition holds or when a
+    /// stop/gate threshold is predicted to be crossed within the next step.
+    Variable,
+}
+
+impl StepPolicy {
+    /// The scenario-file spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            StepPolicy::Fixed => "fixed",
+            StepPolicy::Variable => "variable",
+        }
+    }
+}
+
+/// A value with the place it was written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Located<T> {
+    /// The value.
+    pub value: T,
+    /// Where it was written.
+    pub location: Location,
+}
+
+/// A parameter value from `[fmu.parameters]`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamValue {
+    /// A float.
+    Real(f64),
+    /// An integer.
+    Integer(i64),
+    /// A boolean.
+    Boolean(bool),
+    /// A string.
+    String(String),
+}
+
+impl ParamValue {
+    /// Name of the TOML type, for messages.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            ParamValue::Real(_) => "float",
+            ParamValue::Integer(_) => "integer",
+            ParamValue::Boolean(_) => "boolean",
+            ParamValue::String(_) => "string",
+        }
+    }
+}
+
+/// One `[[fmu]]` entry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FmuSpec {
+    /// Instance name (no dots).
+    pub name: String,
+    /// The path as written.
+    pub path: PathBuf,
+    /// Candidate locations, in the order tried (scenario directory, then workspace root).
+    pub candidates: Vec<PathBuf>,
+    /// `[fmu.parameters]`, in file order of keys (sorted by name).
+    pub parameters: Vec<Located<(String, ParamValue)>>,
+    /// `logging = true`: instantiate with `loggingOn` and echo the FMU's log to stderr.
+    pub logging: bool,
+    /// Where the entry starts.
+    pub location: Location,
+}
+
+impl FmuSpec {
+    /// The first existing candidate, or a [`Error::MissingFile`] listing all of them.
+    pub fn resolved_path(&self) -> Result<PathBuf, Error> {
+        self.candidates
+            .iter()
+            .find(|p| p.is_file())
+            .cloned()
+            .ok_or_else(|| Error::MissingFile {
+                what: format!("FMU \"{}\"", self.name),
+                path: self.path.clone(),
+                tried: self.candidates.clone(),
+                location: Some(self.location.clone()),
+            })
+    }
+}
+
+/// One `[[connection]]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConnectionSpec {
+    /// Source `instance.variable`.
+    pub from: VarRef,
+    /// Destination `instance.variable` (an input).
+    pub to: VarRef,
+    /// Where it was written.
+    pub location: Location,
+}
+
+/// `[step]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StepSpec {
+    /// Fixed or variable.
+    pub policy: StepPolicy,
+    /// Nominal macro step, s.
+    pub size: f64,
+    /// Smallest macro step for the variable policy, s (default `size / 100`).
+    pub min_size: f64,
+    /// Use `min_size` while any of these holds (variable policy).
+    pub refine_when: Vec<Located<Condition>>,
+}
+
+/// `[stop]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StopSpec {
+    /// Stop when this holds (after the gate opened).
+    pub condition: Located<Condition>,
+    /// Gate: the condition is only evaluated once this has held at least once.
+    pub after: Option<Located<Condition>>,
+}
+
+/// `[output]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputSpec {
+    /// Recorded variables; empty means every numeric output of every FMU.
+    pub variables: Vec<Located<VarRef>>,
+    /// Recording interval, s; `None` records every macro step.
+    pub interval: Option<f64>,
+}
+
+/// A loaded scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// Scenario name (the `name` key, else the file stem); names the output files.
+    pub name: String,
+    /// The scenario file (absolute when loaded from disk).
+    pub file: PathBuf,
+    /// Optional description.
+    pub description: Option<String>,
+    /// Start time, s (default 0).
+    pub start_time: f64,
+    /// Stop time, s.
+    pub stop_time: f64,
+    /// Relative tolerance passed to `fmi2SetupExperiment`, if given.
+    pub tolerance: Option<f64>,
+    /// Coupling scheme (default Gauss-Seidel).
+    pub coupling: Coupling,
+    /// Stepping order: indices into `fmus` (declaration order unless `order` is given).
+    pub order: Vec<usize>,
+    /// The FMU instances.
+    pub fmus: Vec<FmuSpec>,
+    /// The connections.
+    pub connections: Vec<ConnectionSpec>,
+    /// The step policy.
+    pub step: StepSpec,
+    /// The stop condition, if any.
+    pub stop: Option<StopSpec>,
+    /// What to record.
+    pub output: OutputSpec,
+}
+
+// ----- raw TOML shape ------------------------------------------------------------------------
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: Option<String>,
+    description: Option<String>,
+    start_time: Option<Spanned<f64>>,
+    stop_time: Spanned<f64>,
+    tolerance: Option<Spanned<f64>>,
+    coupling: Option<Spanned<String>>,
+    order: Option<Vec<Spanned<String>>>,
+    #[serde(default)]
+    fmu: Vec<Spanned<RawFmu>>,
+    #[serde(default)]
+    connection: Vec<Spanned<RawConnection>>,
+    step: Spanned<RawStep>,
+    stop: Option<RawStop>,
+    output: Option<RawOutput>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawFmu {
+    name: Spanned<String>,
+    path: Spanned<String>,
+    #[serde(default)]
+    logging: bool,
+    #[serde(default)]
+    parameters: BTreeMap<String, Spanned<toml::Value>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawConnection {
+    from: Spanned<String>,
+    to: Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStep {
+    policy: Option<Spanned<String>>,
+    size: Spanned<f64>,
+    min_size: Option<Spanned<f64>>,
+    #[serde(default)]
+    refine_when: Vec<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStop {
+    condition: Spanned<String>,
+    after: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawOutput {
+    #[serde(default)]
+    variables: Vec<Spanned<String>>,
+    interval: Option<Spanned<f64>>,
+}
+
+/// Maps byte offsets to 1-based lines.
+struct Lines<'a> {
+    file: &'a Path,
+    starts: Vec<usize>,
+}
+
+impl<'a> Lines<'a> {
+    fn new(file: &'a Path, text: &str) -> Self {
+        let mut starts = vec![0];
+        starts.extend(text.match_indices('\n').map(|(i, _)| i + 1));
+        Lines { file, starts }
+    }
+
+    fn line(&self, offset: usize) -> usize {
+        match self.starts.binary_search(&offset) {
+            Ok(i) => i + 1,
+            Err(i) => i,
+        }
+    }
+
+    fn at(&self, span: std::ops::Range<usize>, field: impl Into<String>) -> Location {
+        Location {
+            file: self.file.to_path_buf(),
+            line: Some(self.line(span.start)),
+            field: field.into(),
+        }
+    }
+}
+
+fn scenario_err(location: Location, message: impl Into<String>) -> Error {
+    Error::Scenario {
+        location,
+        message: message.into(),
+    }
+}
+
+/// The nearest ancestor of `start` whose `Cargo.toml` declares `[workspace]`.
+fn workspace_root(start: &Path) -> Option<PathBuf> {
+    let mut dir = Some(start);
+    while let Some(d) = dir {
+        let manifest = d.join("Cargo.toml");
+        let is_workspace = std::fs::read_to_string(&manifest)
+            .map(|text| text.lines().any(|l| l.trim() == "[workspace]"))
+            .unwrap_or(false);
+        if is_workspace {
+            return Some(d.to_path_buf());
+        }
+        dir = d.parent();
+    }
+    None
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scenario, Error> {
+        let path = path.as_ref();
+        if !path.is_file() {
+            return Err(Error::MissingFile {
+                what: "scenario".into(),
+                path: path.to_path_buf(),
+                tried: vec![path.to_path_buf()],
+                location: None,
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(io_err(path))?;
+        let abs = std::fs::canonicalize(path).map_err(io_err(path))?;
+        Self::parse(&text, &abs)
+    }
+
+    /// Parses scenario text as if read from `file` (relative FMU paths resolve against
+    /// `file`'s directory, then against the enclosing Cargo workspace root).
+    pub fn parse(text: &str, file: &Path) -> Result<Scenario, Error> {
+        let lines = Lines::new(file, text);
+        let raw: RawScenario = toml::from_str(text).map_err(|e| {
+            let line = e.span().map(|s| lines.line(s.start));
+            // The key written on the offending line, if there is one.
+            let field = line
+                .and_then(|l| text.lines().nth(l - 1))
+                .and_then(|l| l.split_once('=').map(|(k, _)| k.trim().to_owned()))
+                .unwrap_or_default();
+            scenario_err(
+                Location {
+                    file: file.to_path_buf(),
+                    line,
+                    field,
+                },
+                e.message().trim_end().to_owned(),
+            )
+        })?;
+        let whole = Location {
+            file: file.to_path_buf(),
+            line: None,
+            field: String::new(),
+        };
+        let base_dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
+        let workspace = workspace_root(&base_dir);
+
+        // ---- FMUs
+        if raw.fmu.is_empty() {
+            return Err(scenario_err(
+                whole.with_field("fmu"),
+                "the scenario has no [[fmu]] entries",
+            ));
+        }
+        let mut fmus: Vec<FmuSpec> = Vec::new();
+        for (i, f) in raw.fmu.into_iter().enumerate() {
+            let fspan = f.span();
+            let f = f.into_inner();
+            let field = format!("fmu[{i}].name");
+            let name = f.name.get_ref().clone();
+            if name.is_empty() || name.contains('.') || name.contains(char::is_whitespace) {
+                return Err(scenario_err(
+                    lines.at(f.name.span(), field),
+                    format!("instance name \"{name}\" must be non-empty without dots or spaces"),
+                ));
+            }
+            if fmus.iter().any(|o| o.name == name) {
+                return Err(scenario_err(
+                    lines.at(f.name.span(), field),
+                    format!("duplicate instance name \"{name}\""),
+                ));
+            }
+            let written = PathBuf::from(f.path.get_ref());
+            let mut candidates = Vec::new();
+            if written.is_absolute() {
+                candidates.push(written.clone());
+            } else {
+                candidates.push(base_dir.join(&written));
+                if let Some(ws) = &workspace {
+                    candidates.push(ws.join(&written));
+                }
+            }
+            let mut parameters = Vec::new();
+            for (key, value) in f.parameters {
+                let location = lines.at(value.span(), format!("fmu[{i}].parameters.{key}"));
+                let v = match value.into_inner() {
+                    toml::Value::Float(x) => ParamValue::Real(x),
+                    toml::Value::Integer(x) => ParamValue::Integer(x),
+                    toml::Value::Boolean(x) => ParamValue::Boolean(x),
+                    toml::Value::String(x) => ParamValue::String(x),
+                    other => {
+                        return Err(scenario_err(
+                            location,
+                            format!(
+                                "parameter values must be numbers, booleans or strings, not {}",
+                                other.type_str()
+                            ),
+                        ));
+                    }
+                };
+                parameters.push(Located {
+                    value: (key, v),
+                    location,
+                });
+            }
+            fmus.push(FmuSpec {
+                name,
+                path: written,
+                candidates,
+                parameters,
+                logging: f.logging,
+                location: lines.at(fspan, format!("fmu[{i}]")),
+            });
+        }
+        let names: Vec<String> = fmus.iter().map(|f| f.name.clone()).collect();
+        let check_instance = |r: &VarRef, location: &Location| -> Result<(), Error> {
+            if names.contains(&r.instance) {
+                Ok(())
+            } else {
+                let mut known = closest(&r.instance, names.iter().map(String::as_str), 3)
+                    .into_iter()
+                    .map(str::to_owned)
+                    .collect::<Vec<_>>();
+                for n in &names {
+                    if !known.contains(n) {
+                        known.push(n.clone());
+                    }
+                }
+                Err(Error::UnknownInstance {
+                    name: r.instance.clone(),
+                    known,
+                    location: Some(location.clone()),
+                })
+            }
+        };
+        let var_ref = |s: &Spanned<String>, field: String| -> Result<Located<VarRef>, Error> {
+            let location = lines.at(s.span(), field);
+            let r = VarRef::parse(s.get_ref()).map_err(|e| scenario_err(location.clone(), e))?;
+            check_instance(&r, &location)?;
+            Ok(Located { value: r, location })
+        };
+        let condition = |s: &Spanned<String>, field: String| -> Result<Located<Condition>, Error> {
+            let location = lines.at(s.span(), field);
+            let c = Condition::parse(s.get_ref()).map_err(|e| {
+                scenario_err(location.clone(), format!("in \"{}\": {e}", s.get_ref()))
+            })?;
+            for t in &c.terms {
+                check_instance(&t.var, &location)?;
+            }
+            Ok(Located { value: c, location })
+        };
+
+        // ---- connections
+        let mut connections = Vec::new();
+        let mut driven: HashSet<VarRef> = HashSet::new();
+        for (i, c) in raw.connection.iter().enumerate() {
+            let c_in = c.get_ref();
+            let from = var_ref(&c_in.from, format!("connection[{i}].from"))?;
+            let to = var_ref(&c_in.to, format!("connection[{i}].to"))?;
+            if !driven.insert(to.value.clone()) {
+                return Err(scenario_err(
+                    to.location,
+                    format!("input {} is connected more than once", to.value),
+                ));
+            }
+            connections.push(ConnectionSpec {
+                from: from.value,
+                to: to.value,
+                location: lines.at(c.span(), format!("connection[{i}]")),
+            });
+        }
+
+        // ---- times
+        let start_time = raw.start_time.as_ref().map(|s| *s.get_ref()).unwrap_or(0.0);
+        let stop_time = *raw.stop_time.get_ref();
+        if !(stop_time.is_finite() && stop_time > start_time) {
+            return Err(scenario_err(
+                lines.at(raw.stop_time.span(), "stop_time"),
+                format!(
+                    "stop_time ({stop_time}) must be finite and greater than start_time ({start_time})"
+                ),
+            ));
+        }
+        if let Some(t) = &raw.tolerance {
+            if !(*t.get_ref() > 0.0) {
+                return Err(scenario_err(
+                    lines.at(t.span(), "tolerance"),
+                    "tolerance must be positive",
+                ));
+            }
+        }
+
+        // ---- coupling and order
+        let coupling = match raw.coupling.as_ref() {
+            None => Coupling::GaussSeidel,
+            Some(c) => match c.get_ref().as_str() {
+                "gauss-seidel" => Coupling::GaussSeidel,
+                "jacobi" => Coupling::Jacobi,
+                other => {
+                    return Err(scenario_err(
+                        lines.at(c.span(), "coupling"),
+                        format!("coupling \"{other}\" is not one of \"gauss-seidel\", \"jacobi\""),
+                    ));
+                }
+            },
+        };
+        let order = match &raw.order {
+            None => (0..fmus.len()).collect(),
+            Some(list) => {
+                let mut order = Vec::new();
+                for (i, n) in list.iter().enumerate() {
+                    let location = lines.at(n.span(), format!("order[{i}]"));
+                    let Some(idx) = names.iter().position(|x| x == n.get_ref()) else {
+                        return Err(Error::UnknownInstance {
+                            name: n.get_ref().clone(),
+                            known: names.clone(),
+                            location: Some(location),
+                        });
+                    };
+                    if order.contains(&idx) {
+                        return Err(scenario_err(
+                            location,
+                            format!("\"{}\" appears twice in order", n.get_ref()),
+                        ));
+                    }
+                    order.push(idx);
+                }
+                if order.len() != fmus.len() {
+                    let missing: Vec<&str> = names
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| !order.contains(i))
+                        .map(|(_, n)| n.as_str())
+                        .collect();
+                    return Err(scenario_err(
+                        whole.with_field("order"),
+                        format!(
+                            "order must list every instance; missing: {}",
+                            missing.join(", ")
+                        ),
+                    ));
+                }
+                order
+            }
+        };
+
+        // ---- step
+        let raw_step = raw.step.get_ref();
+        let policy = match raw_step.policy.as_ref() {
+            None => StepPolicy::Fixed,
+            Some(p) => match p.get_ref().as_str() {
+                "fixed" => StepPolicy::Fixed,
+                "variable" => StepPolicy::Variable,
+                other => {
+                    return Err(scenario_err(
+                        lines.at(p.span(), "step.policy"),
+                        format!("step policy \"{other}\" is not one of \"fixed\", \"variable\""),
+                    ));
+                }
+            },
+        };
+        let size = *raw_step.size.get_ref();
+        if !(size.is_finite() && size > 0.0) {
+            return Err(scenario_err(
+                lines.at(raw_step.size.span(), "step.size"),
+                "step size must be positive",
+            ));
+        }
+        let min_size = match &raw_step.min_size {
+            None => size / 100.0,
+            Some(m) => {
+                let v = *m.get_ref();
+                if !(v > 0.0 && v <= size) {
+                    return Err(scenario_err(
+                        lines.at(m.span(), "step.min_size"),
+                        format!("min_size ({v}) must be positive and at most size ({size})"),
+                    ));
+                }
+                v
+            }
+        };
+        let mut refine_when = Vec::new();
+        for (i, c) in raw_step.refine_when.iter().enumerate() {
+            refine_when.push(condition(c, format!("step.refine_when[{i}]"))?);
+        }
+        if policy == StepPolicy::Fixed && !refine_when.is_empty() {
+            return Err(scenario_err(
+                refine_when[0].location.clone(),
+                "refine_when needs policy = \"variable\"",
+            ));
+        }
+
+        // ---- stop
+        let stop = match &raw.stop {
+            None => None,
+            Some(s) => Some(StopSpec {
+                condition: condition(&s.condition, "stop.condition".into())?,
+                after: s
+                    .after
+                    .as_ref()
+                    .map(|a| condition(a, "stop.after".into()))
+                    .transpose()?,
+            }),
+        };
+
+        // ---- output
+        let output = match &raw.output {
+            None => OutputSpec {
+                variables: Vec::new(),
+                interval: None,
+            },
+            Some(o) => {
+                let mut variables = Vec::new();
+                for (i, v) in o.variables.iter().enumerate() {
+                    variables.push(var_ref(v, format!("output.variables[{i}]"))?);
+                }
+                let interval = match &o.interval {
+                    None => None,
+                    Some(iv) => {
+                        let v = *iv.get_ref();
+                        if !(v > 0.0) {
+                            return Err(scenario_err(
+                                lines.at(iv.span(), "output.interval"),
+                                "output interval must be positive",
+                            ));
+                        }
+                        Some(v)
+                    }
+                };
+                OutputSpec {
+                    variables,
+                    interval,
+                }
+            }
+        };
+
+        let name = raw.name.clone().unwrap_or_else(|| {
+            file.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scenario".into())
+        });
+        if name.is_empty() || name.contains(['/', '\\']) {
+            return Err(scenario_err(
+                whole.with_field("name"),
+                format!("scenario name \"{name}\" cannot name a file"),
+            ));
+        }
+
+        Ok(Scenario {
+            name,
+            file: file.to_path_buf(),
+            description: raw.description,
+            start_time,
+            stop_time,
+            tolerance: raw.tolerance.map(|t| t.into_inner()),
+            coupling,
+            order,
+            fmus,
+            connections,
+            step: StepSpec {
+                policy,
+                size,
+                min_size,
+                refine_when,
+            },
+            stop,
+            output,
+        })
+    }
+
+    /// The instance index of a name.
+    pub fn instance_index(&self, name: &str) -> Option<usize> {
+        self.fmus.iter().position(|f| f.name == name)
+    }
+}
+
+impl Location {
+    fn with_field(&self, field: &str) -> Location {
+        Location {
+            file: self.file.clone(),
+            line: self.line,
+            field: field.to_owned(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+name = "osc"
+stop_time = 10
+coupling = "jacobi"
+order = ["spring", "mass"]
+
+[step]
+policy = "variable"
+size = 0.01
+min_size = 1e-4
+refine_when = ["mass.x < 0.1"]
+
+[stop]
+condition = "mass.v < 0.1 and mass.x > -1"
+after = "spring.contact"
+
+[output]
+variables = ["mass.x", "spring.F"]
+interval = 0.05
+
+[[fmu]]
+name = "mass"
+path = "fmus/Mass.fmu"
+[fmu.parameters]
+m = 2
+x0 = 1.5
+fixed = true
+label = "a"
+
+[[fmu]]
+name = "spring"
+path = "/abs/Spring.fmu"
+logging = true
+
+[[connection]]
+from = "spring.F"
+to = "mass.F"
+
+[[connection]]
+from = "mass.x"
+to = "spring.x"
+"#;
+
+    fn parse(text: &str) -> Result<Scenario, Error> {
+        Scenario::parse(text, Path::new("/nowhere/scen/osc.toml"))
+    }
+
+    fn err(text: &str) -> String {
+        parse(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn parses_a_full_scenario() {
+        let s = parse(GOOD).unwrap();
+        assert_eq!(s.name, "osc");
+        assert_eq!((s.start_time, s.stop_time), (0.0, 10.0));
+        assert_eq!(s.coupling, Coupling::Jacobi);
+        assert_eq!(s.order, vec![1, 0]);
+        assert_eq!(
+            s.fmus[0].candidates[0],
+            PathBuf::from("/nowhere/scen/fmus/Mass.fmu")
+        );
+        assert_eq!(s.fmus[1].candidates, vec![PathBuf::from("/abs/Spring.fmu")]);
+        assert!(s.fmus[1].logging && !s.fmus[0].logging);
+        let params: Vec<_> = s.fmus[0]
+            .parameters
+            .iter()
+            .map(|p| p.value.clone())
+            .collect();
+        assert!(params.contains(&("m".into(), ParamValue::Integer(2))));
+        assert!(params.contains(&("x0".into(), ParamValue::Real(1.5))));
+        assert!(params.contains(&("fixed".into(), ParamValue::Boolean(true))));
+        assert!(params.contains(&("label".into(), ParamValue::String("a".into()))));
+        let m = s.fmus[0]
+            .parameters
+            .iter()
+            .find(|p| p.value.0 == "m")
+            .unwrap();
+        assert_eq!(m.location.line, Some(25));
+        assert_eq!(s.connections.len(), 2);
+        assert_eq!(s.connections[0].from.to_string(), "spring.F");
+        assert_eq!(s.connections[1].location.line, Some(39));
+        assert_eq!(s.step.policy, StepPolicy::Variable);
+        assert_eq!((s.step.size, s.step.min_size), (0.01, 1e-4));
+        assert_eq!(s.step.refine_when.len(), 1);
+        let stop = s.stop.as_ref().unwrap();
+        assert_eq!(stop.condition.value.terms.len(), 2);
+        assert_eq!(
+            stop.after.as_ref().unwrap().value.terms[0].var.variable,
+            "contact"
+        );
+        assert_eq!(s.output.variables.len(), 2);
+        assert_eq!(s.output.interval, Some(0.05));
+    }
+
+    #[test]
+    fn defaults() {
+        let s =
+            parse("stop_time = 1.0\n[step]\nsize = 0.1\n[[fmu]]\nname = \"a\"\npath = \"a.fmu\"\n")
+                .unwrap();
+        assert_eq!(s.name, "osc");
+        assert_eq!(s.coupling, Coupling::GaussSeidel);
+        assert_eq!(s.step.policy, StepPolicy::Fixed);
+        assert_eq!(s.step.min_size, 0.001);
+        assert_eq!(s.order, vec![0]);
+        assert!(s.stop.is_none() && s.output.variables.is_empty() && s.output.interval.is_none());
+    }
+
+    #[test]
+    fn syntax_and_field_errors_name_the_line() {
+        let e = err(&GOOD.replace("size = 0.01", "sise = 0.01"));
+        assert!(
+            e.contains("osc.toml:9 (sise)") && e.contains("unknown field") && e.contains("sise"),
+            "{e}"
+        );
+        let e = err(&GOOD.replace("stop_time = 10", "stop_time = \"ten\""));
+        assert!(e.contains("osc.toml:3") && e.contains("stop_time"), "{e}");
+        let e = err("[step]\nsize = 1\n");
+        assert!(e.contains("missing field `stop_time`"), "{e}");
+        let e = err(&GOOD.replace("coupling = \"jacobi\"", "coupling = \"newton\""));
+        assert!(e.contains(":4") && e.contains("\"newton\""), "{e}");
+        let e = err(&GOOD.replace("policy = \"variable\"", "policy = \"adaptive\""));
+        assert!(e.contains(":8 (step.policy)"), "{e}");
+    }
+
+    #[test]
+    fn semantic_errors() {
+        let e = err(&GOOD.replace("from = \"spring.F\"", "from = \"sprung.F\""));
+        assert!(
+            e.contains("unknown FMU instance \"sprung\"")
+                && e.contains("spring")
+                && e.contains(":36 (connection[0].from)"),
+            "{e}"
+        );
+        let e = err(&GOOD.replace("from = \"spring.F\"", "from = \"springF\""));
+        assert!(
+            e.contains("not of the form instance.variable") && e.contains("connection[0].from"),
+            "{e}"
+        );
+        let e = err(&GOOD.replace("to = \"spring.x\"", "to = \"mass.F\""));
+        assert!(e.contains("connected more than once"), "{e}");
+        let e = err(&GOOD.replace("order = [\"spring\", \"mass\"]", "order = [\"spring\"]"));
+        assert!(e.contains("missing: mass"), "{e}");
+        let e = err(&GOOD.replace(
+            "order = [\"spring\", \"mass\"]",
+            "order = [\"spring\", \"spring\"]",
+        ));
+        assert!(e.contains("twice"), "{e}");
+        let e = err(&GOOD.replace("min_size = 1e-4", "min_size = 1"));
+        assert!(e.contains("min_size"), "{e}");
+        let e = err(&GOOD.replace("mass.v < 0.1 and", "mass.v < 0.1 or"));
+        assert!(e.contains("stop.condition") && e.contains("\"or\""), "{e}");
+        let e = err(&GOOD.replace("name = \"spring\"", "name = \"mass\""));
+        assert!(e.contains("duplicate instance name"), "{e}");
+        let e = err(&GOOD.replace("name = \"spring\"", "name = \"spr.ing\""));
+        assert!(e.contains("without dots"), "{e}");
+        let e = err(&GOOD.replace("stop_time = 10", "stop_time = -1"));
+        assert!(e.contains("greater than start_time"), "{e}");
+        let e = err(&GOOD.replace("label = \"a\"", "label = [1]"));
+        assert!(
+            e.contains("fmu[0].parameters.label") && e.contains("array"),
+            "{e}"
+        );
+        let e = err(&GOOD.replace("policy = \"variable\"", "policy = \"fixed\""));
+        assert!(e.contains("refine_when needs"), "{e}");
+    }
+
+    #[test]
+    fn missing_fmu_lists_tried_paths() {
+        let s = parse(GOOD).unwrap();
+        let e = s.fmus[0].resolved_path().unwrap_err().to_string();
+        assert!(
+            e.contains("FMU \"mass\"") && e.contains("/nowhere/scen/fmus/Mass.fmu"),
+            "{e}"
+        );
+        assert!(
+            Scenario::load("/nowhere/x.toml")
+                .unwrap_err()
+                .to_string()
+                .contains("scenario: file")
+        );
+    }
+}
