@@ -6,7 +6,9 @@
 //! - `bench`: criterion benchmarks.
 
 mod fmus;
+mod header;
 mod package;
+mod test;
 
 use std::process::ExitCode;
 
@@ -19,6 +21,13 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let r = match args.first().map(String::as_str) {
         Some("package") => package::package(args.get(1).map(String::as_str)).map(|_| ()),
+        Some("test") => test::test(),
+        Some("header") => {
+            let out = package::target_dir()
+                .join("include")
+                .join("build_fmu_exports.h");
+            header::write_header(&out).map(|_| println!("wrote {}", out.display()))
+        }
         _ => return usage(),
     };
     match r {

@@ -59,8 +59,8 @@ pub fn esc(s: &str) -> String {
 
 /// Shortest text that reads back as the same `f64`.
 pub fn real(x: f64) -> String {
-    if x == x.trunc() && x.abs() < 1e15 {
-        format!("{x:.1}")
+    if x == 0.0 || (1e-5..1e16).contains(&x.abs()) {
+        format!("{x}")
     } else {
         format!("{x:e}")
     }

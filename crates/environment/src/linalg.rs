@@ -474,7 +474,9 @@ impl Quat {
     pub fn scale(self, s: f64) -> Quat {
         Quat::new(self.w * s, self.x * s, self.y * s, self.z * s)
     }
-    /// Component-wise sum.
+    /// Component-wise sum (same as the `+` operator; kept as a method for call sites that
+    /// integrate `q.add(q̇.scale(Δt))`).
+    #[allow(clippy::should_implement_trait)]
     pub fn add(self, o: Quat) -> Quat {
         Quat::new(self.w + o.w, self.x + o.x, self.y + o.y, self.z + o.z)
     }
@@ -584,6 +586,22 @@ impl Quat {
     /// `b` relative to `a` in `b` components (rad/s).
     pub fn derivative(self, omega_b: Vec3) -> Quat {
         self.mul_quat(Quat::pure(omega_b)).scale(0.5)
+    }
+}
+
+/// Component-wise sum (for integrating `q + q̇ Δt`).
+impl Add for Quat {
+    type Output = Quat;
+    fn add(self, o: Quat) -> Quat {
+        Quat::add(self, o)
+    }
+}
+
+/// Scale every component.
+impl Mul<f64> for Quat {
+    type Output = Quat;
+    fn mul(self, s: f64) -> Quat {
+        self.scale(s)
     }
 }
 
@@ -706,7 +724,7 @@ mod tests {
         let mut q = Quat::IDENTITY;
         let dt = 1e-5;
         for _ in 0..100_000 {
-            q = q.add(q.derivative(w).scale(dt)).normalized_keep_sign();
+            q = (q + q.derivative(w) * dt).normalized_keep_sign();
         }
         let exact = Quat::from_axis_angle(w, w.norm() * 1.0);
         for (a, b) in q.to_array().iter().zip(exact.to_array()) {

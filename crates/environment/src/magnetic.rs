@@ -158,11 +158,12 @@ mod tests {
         );
         let g = wgs84::ecef_to_geodetic(dir * IGRF_RADIUS);
         let f = d.field(g);
-        assert!(
-            (f.inclination.to_degrees() - 90.0).abs() < 1e-6,
-            "{}",
-            f.inclination.to_degrees()
-        );
+        // Vertical relative to the geocentric radius: the field is anti-parallel to the position.
+        let c_ne = wgs84::dcm_ecef_to_ned(g.lat, g.lon);
+        let b_e = c_ne.tmul_vec(f.ned);
+        assert!((b_e.normalized() + dir).norm() < 1e-9);
+        // Relative to the geodetic vertical, off by the geodetic−geocentric latitude (≈ 0.06°).
+        assert!((f.inclination.to_degrees() - 90.0).abs() < 0.1);
         assert!((f.total / (2.0 * b0) - 1.0).abs() < 1e-9);
         // On the geomagnetic equator (90° from the pole) the field is horizontal, magnitude B0,
         // pointing to the geomagnetic north pole.

@@ -162,7 +162,11 @@ mod tests {
         let (lat2, lon2, _) =
             crate::geodesy::vincenty_direct(&Ellipsoid::WGS84, r.lat, r.lon, r.heading, 1000.0);
         let p = f.geodetic_to_runway(Geodetic::new(lat2, lon2, r.elevation));
-        assert!((p.x - 1000.0).abs() < 1e-3, "{p:?}");
+        // The geodesic is 1 km on the ellipsoid; at 450 m height the arc is longer by h/R.
+        assert!(
+            (p.x - 1000.0 * (1.0 + 450.0 / 6.38e6)).abs() < 1e-3,
+            "{p:?}"
+        );
         assert!(p.y.abs() < 1e-3);
         assert!((p.z - 1000.0f64.powi(2) / (2.0 * 6.37e6)).abs() < 3e-3);
         // A point 100 m above the threshold is at z = −100.

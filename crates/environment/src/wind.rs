@@ -398,13 +398,13 @@ mod tests {
         d.start_stationary();
         let mut s2 = Vec3::ZERO;
         let lag = (p.length.x / v / dt).round() as usize; // one correlation time of u
-        let mut hist = vec![0.0; lag + 1];
+        let mut hist = vec![0.0; lag];
         let (mut acc, mut cnt) = (0.0, 0usize);
         for k in 0..n {
             let g = d.step(dt, v, p);
             s2 += g.hadamard(g);
-            let slot = k % (lag + 1);
-            if k > lag {
+            let slot = k % lag;
+            if k >= lag {
                 acc += g.x * hist[slot];
                 cnt += 1;
             }

@@ -315,16 +315,16 @@ pub(crate) mod tests {
     #[test]
     fn stall_force_matches_torque_constant_current_limit_and_efficiency() {
         // Rod end on a fixed anchor (x_att = 0); the command is ramped slowly
-        // (2 mm/s) far beyond the stall point so the drive saturates at I_max.
-        // Expected F = η_d·K_t·I_max·2π·N/l = 0.85·0.5·35·2π·3/0.005 = 56.08 kN.
+        // (0.5 mm/s, so the kinetic energy at stall adds < 0.5 %) beyond the
+        // stall point (1.12 mm) so the drive saturates at I_max. Expected F = η_d·K_t·I_max·2π·N/l = 0.85·0.5·35·2π·3/0.005 = 56.08 kN.
         let p = a320_ema();
         let expect = 0.85 * 0.5 * 35.0 * 2.0 * std::f64::consts::PI * 3.0 / 0.005;
         assert!((p.stall_force() - expect).abs() < 1e-6 * expect);
         let mut e = Ema::new(p, 0.0);
-        let mut t = 0.0;
+        let mut t: f64 = 0.0;
         let mut f = 0.0;
-        while t < 3.0 {
-            let x_cmd = (2e-3 * t).min(4e-3);
+        while t < 4.0 {
+            let x_cmd = (5e-4 * t).min(4e-3);
             f = e.rod_force(0.0, 0.0);
             e.step(x_cmd, f, H);
             t += H;
@@ -335,21 +335,28 @@ pub(crate) mod tests {
 
     #[test]
     fn rate_limit_equals_max_speed_and_no_windup_overshoot() {
-        // 20 mm step without load: the nut moves at v_max, then settles with
-        // less than 1 % overshoot (anti-windup of both integrators).
+        // 20 mm step without load: the nut moves at v_max (slope between 20 %
+        // and 80 % of the stroke), then settles with less than 1 % overshoot
+        // (anti-windup of both integrators).
         let p = a320_ema();
         let mut e = Ema::new(p, 0.0);
         let mut t = 0.0;
-        let mut peak_v: f64 = 0.0;
+        let (mut t20, mut t80) = (0.0, 0.0);
         let mut peak_x: f64 = 0.0;
         while t < 1.0 {
             e.step(0.02, 0.0, H);
             t += H;
-            peak_v = peak_v.max(e.speed());
+            if t20 == 0.0 && e.position() >= 0.004 {
+                t20 = t;
+            }
+            if t80 == 0.0 && e.position() >= 0.016 {
+                t80 = t;
+            }
             peak_x = peak_x.max(e.position());
         }
+        let rate = 0.012 / (t80 - t20);
         let vmax = p.controller.max_speed;
-        assert!((peak_v - vmax).abs() < 0.01 * vmax, "rate {peak_v} vs {vmax}");
+        assert!((rate - vmax).abs() < 0.01 * vmax, "rate {rate} vs {vmax}");
         assert!(peak_x < 0.02 * 1.01, "overshoot {peak_x}");
         assert!((e.position() - 0.02).abs() < 1e-5);
     }

@@ -172,7 +172,7 @@ pub fn second_order_transition(w: f64, zeta: f64, h: f64) -> [f64; 4] {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use std::f64::consts::PI;
 
@@ -308,7 +308,7 @@ mod tests {
         };
         let mut a = SurfaceActuator::new(p, 0.0);
         let mut max_rate: f64 = 0.0;
-        for k in 0..4000 {
+        for k in 0..8000 {
             let cmd = if k < 2000 { 1.0 } else { -1.0 };
             a.step(cmd, 5e-4);
             max_rate = max_rate.max(a.rate().abs());

@@ -251,10 +251,8 @@ struct GroundEffectRaw {
 #[serde(deny_unknown_fields)]
 struct TermRaw {
     name: Spanned<String>,
-    #[serde(default)]
-    inputs: Spanned<Vec<String>>,
-    #[serde(default)]
-    multiply: Spanned<Vec<String>>,
+    inputs: Option<Spanned<Vec<String>>>,
+    multiply: Option<Spanned<Vec<String>>>,
     value: Option<f64>,
     breakpoints: Option<Spanned<Vec<Vec<f64>>>>,
     values: Option<Spanned<toml::Value>>,
@@ -462,7 +460,10 @@ fn read_csv(dir: &Path, name: &str, dims: usize) -> Result<(Vec<Vec<f64>>, Vec<f
     }
 }
 
-fn vars(src: &Src, names: &Spanned<Vec<String>>, field: &str) -> Result<Vec<Var>, LoadError> {
+fn vars(src: &Src, names: &Option<Spanned<Vec<String>>>, field: &str) -> Result<Vec<Var>, LoadError> {
+    let Some(names) = names else {
+        return Ok(Vec::new());
+    };
     names
         .get_ref()
         .iter()
@@ -488,7 +489,7 @@ fn term(src: &Src, dir: &Path, coef: &str, raw: &TermRaw) -> Result<Term, LoadEr
         (Some(v), None, None, None) => {
             if !inputs.is_empty() {
                 return Err(src.err(
-                    Some(raw.inputs.span()),
+                    raw.inputs.as_ref().map(|i| i.span()),
                     &field("inputs"),
                     "a constant `value` takes no inputs",
                 ));

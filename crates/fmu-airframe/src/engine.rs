@@ -72,7 +72,7 @@ impl FuelModel {
         ff_to: f64,
         alt_coeff: f64,
     ) -> Self {
-        let xs = [0.07, 0.30, 0.85, 1.00];
+        let xs: [f64; 4] = [0.07, 0.30, 0.85, 1.00];
         let ys = [ff_idle, ff_app, ff_climb, ff_to];
         // Solve the 4×4 Vandermonde system by Gaussian elimination.
         let mut a = [[0.0f64; 5]; 4];

@@ -88,7 +88,6 @@ impl snapshot::Snapshot for RigidBodyState {
         Ok(())
     }
 }
-use snapshot::Snapshot as _;
 
 /// Time derivative of a [`RigidBodyState`].
 #[derive(Debug, Clone, Copy, PartialEq)]

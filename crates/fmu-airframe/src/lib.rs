@@ -13,4 +13,7 @@ pub mod aircraft;
 pub mod engine;
 pub mod eom;
 pub mod mass;
+pub mod model;
+pub mod sensors;
 pub mod table;
+pub mod trim;

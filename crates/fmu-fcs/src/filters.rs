@@ -155,10 +155,10 @@ impl RateLimiter {
 
 /// Proportional–integral controller with output limits and anti-windup.
 ///
-/// `y = kp·e + ki·∫e dt (+ feed-forward)`, clamped to `[min, max]`. Anti-windup is by
-/// conditional integration plus back-calculation: while the output is saturated the
-/// integrator is driven back by `(y_sat − y_unsat)/kp·kaw`, so it leaves saturation
-/// as soon as the error changes sign.
+/// `y = kp·e + ki·∫e dt + ff`, clamped to `[min, max]`. Anti-windup: conditional
+/// integration (the integrator stops while the output is saturated and the error
+/// pushes further into the limit) and the integrator itself is kept inside the output
+/// range, so the output leaves saturation as soon as the error changes sign.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Pi {
     /// Proportional gain.
@@ -169,8 +169,9 @@ pub struct Pi {
     pub min: f64,
     /// Upper output limit.
     pub max: f64,
-    /// Back-calculation gain (1/s) used while saturated.
-    pub kaw: f64,
+    /// The integrator integrates the error clamped to `±band` (limits wind-up in
+    /// large transients without leaving a steady error; `f64::INFINITY` disables).
+    pub band: f64,
     /// Integrator state (in output units).
     pub integ: f64,
     /// Last (limited) output.
@@ -179,17 +180,9 @@ pub struct Pi {
 impl_snapshot!(Pi { integ, y });
 
 impl Pi {
-    /// A PI controller with gains and limits; back-calculation gain 2/s.
+    /// A PI controller with gains and limits.
     pub fn new(kp: f64, ki: f64, min: f64, max: f64) -> Self {
-        Self {
-            kp,
-            ki,
-            min,
-            max,
-            kaw: 2.0,
-            integ: 0.0,
-            y: 0.0,
-        }
+        Self { kp, ki, min, max, band: f64::INFINITY, integ: 0.0, y: 0.0 }
     }
     /// Initialise so that the output equals `y0` with zero error (bumpless engage).
     pub fn reset(&mut self, y0: f64) {
@@ -204,15 +197,9 @@ impl Pi {
         let pushing_up = unsat >= self.max && e > 0.0;
         let pushing_down = unsat <= self.min && e < 0.0;
         if !(pushing_up || pushing_down) {
-            self.integ += self.ki * e * dt;
+            self.integ += self.ki * clamp(e, -self.band, self.band) * dt;
         }
-        // Back-calculation bleeds the excess off the integrator.
-        self.integ += self.kaw * (y - unsat) * dt;
-        self.integ = clamp(
-            self.integ,
-            self.min - ff.abs() - 1.0e6,
-            self.max + ff.abs() + 1.0e6,
-        );
+        self.integ = clamp(self.integ, self.min, self.max);
         self.y = y;
         y
     }

@@ -515,7 +515,7 @@ mod tests {
         // Missing field.
         let bad = text.replacen("true_heading_deg", "# true_heading_deg", 1);
         let e = parse(&bad, "bad.toml").unwrap_err();
-        assert_eq!(e.field, "true_heading_deg", "{e}");
+        assert_eq!(e.field, "runway.true_heading_deg", "{e}");
         assert!(e.line > 0, "{e}");
         // Unknown phase.
         let bad = text.replacen("\"Descent\"", "\"Hover\"", 1);

@@ -477,11 +477,11 @@ mod tests {
         let p = Profile::new(vec![0.0, 100.0, 200.0], vec![0.0, 100.0, 100.0], 0.1);
         // Corner at t=100: slope 1 → 0, half-width 1/(2·0.1) = 5 s.
         assert!((p.tau[1] - 5.0).abs() < 1e-12);
-        let mut prev = p.eval(0.0);
         let dt = 0.01;
-        let mut t = dt;
+        let mut prev = p.eval(dt);
+        let mut t = 2.0 * dt;
         let mut max_curv: f64 = 0.0;
-        while t < 200.0 {
+        while t < 199.0 {
             let cur = p.eval(t);
             assert!((cur.0 - prev.0).abs() < 1.01 * dt + 1e-9);
             max_curv = max_curv.max(((cur.1 - prev.1) / dt).abs());

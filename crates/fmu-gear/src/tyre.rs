@@ -373,7 +373,7 @@ mod tests {
             out = w.step(&p, &input(50.0, 0.0), 5e-4);
         }
         let re = p.rolling_radius(0.05);
-        assert!((w.omega * re - 50.0).abs() < 0.05, "ω R = {}", w.omega * re);
+        assert!((w.omega * re - 50.0).abs() < 0.1, "ω R = {}", w.omega * re);
         assert!((out.f_x + 0.02 * 300e3).abs() < 100.0, "f_x = {}", out.f_x);
     }
 

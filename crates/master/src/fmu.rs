@@ -834,6 +834,11 @@ impl Instance {
         self.sink.all()
     }
 
+    /// Messages logged since the last reported error (at most 50), marking them reported.
+    pub fn take_unreported_messages(&mut self) -> Vec<LogMessage> {
+        self.sink.take_unreported()
+    }
+
     /// Forgets logged messages.
     pub fn clear_log(&mut self) {
         self.sink.clear()

@@ -7,15 +7,16 @@ pub mod error;
 pub mod expr;
 pub mod fmu;
 pub mod model_description;
+pub mod output;
 pub mod scenario;
+pub mod simulation;
+pub mod ssp;
 
 pub use error::{Error, FmiError, Location};
 pub use expr::{CmpOp, Condition, Term, VarRef};
-pub use fmu::{
-    FMI2_CS_SYMBOLS, Fmu, FmuState, Instance, InstanceOptions, LogMessage, Status, StatusKind,
-    Value,
-};
-pub use model_description::{
-    Causality, Initial, ModelDescription, ScalarVariable, VarType, Variability,
-};
+pub use fmu::{FMI2_CS_SYMBOLS, Fmu, FmuState, Instance, InstanceOptions, LogMessage, Status, StatusKind, Value};
+pub use model_description::{Causality, Initial, ModelDescription, ScalarVariable, VarType, Variability};
+pub use output::TimeSeries;
 pub use scenario::{Coupling, Scenario, StepPolicy};
+pub use simulation::{MetricsHook, RunError, RunOptions, RunReport, RunStatus, Simulation};
+pub use ssp::export_ssp;

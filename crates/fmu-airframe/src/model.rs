@@ -1,0 +1,326 @@
+//! The complete airframe: vehicle data + rigid body + engines + fuel, advanced in time.
+//!
+//! [`Airframe::step`] advances by a communication step in `n` fixed RK4 substeps.
+//! Within a substep the mass properties, engine spool state, α̇ estimate and the
+//! external (gear) loads are held; aerodynamic and thrust loads are re-evaluated at
+//! every RK4 stage from the stage state. Between substeps the engines advance
+//! (exact first-order lag + rate limits), fuel is burnt and α̇ is updated from the
+//! change of α over the substep. Nothing allocates during a step.
+
+use environment::atmosphere::{self, AtmosphereState};
+use environment::runway::RunwayFrame;
+use environment::wgs84::{EarthModel, Geodetic};
+use environment::{Mat3, Vec3};
+
+use crate::aero::AeroInputs;
+use crate::aircraft::Aircraft;
+use crate::engine::{EngineAmbient, EngineState};
+use crate::eom::{Eom, Loads, RigidBodyState};
+use crate::mass::{MassProps, MassState};
+
+/// Control inputs (rad for surfaces; conventions in docs/interfaces.md).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Controls {
+    /// Elevator (rad, TE down +).
+    pub elevator: f64,
+    /// Stabiliser (rad).
+    pub stabilizer: f64,
+    /// Left aileron (rad, TE down +).
+    pub aileron_left: f64,
+    /// Right aileron (rad, TE down +).
+    pub aileron_right: f64,
+    /// Rudder (rad, TE left +).
+    pub rudder: f64,
+    /// Spoilers (rad, up +).
+    pub spoiler: f64,
+    /// Flaps (rad).
+    pub flap: f64,
+    /// Slats (rad).
+    pub slat: f64,
+    /// Landing-gear extension (0…1).
+    pub gear: f64,
+    /// Throttle per engine (0 idle … 1 take-off).
+    pub throttle: Vec<f64>,
+    /// Reverser command per engine (0…1).
+    pub reverse: Vec<f64>,
+}
+
+/// Run-time state (everything that evolves; see [`snapshot::Snapshot`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AirframeState {
+    /// Simulation time (s).
+    pub time: f64,
+    /// Rigid body.
+    pub body: RigidBodyState,
+    /// Engines.
+    pub engines: Vec<EngineState>,
+    /// Fuel and payload.
+    pub mass: MassState,
+    /// α at the end of the last substep (rad), for α̇.
+    pub alpha_prev: f64,
+    /// α̇ estimate (rad/s).
+    pub alpha_dot: f64,
+    /// Fuel burnt since the start (kg).
+    pub fuel_used: f64,
+}
+snapshot::impl_snapshot!(AirframeState { time, body, engines, mass, alpha_prev, alpha_dot, fuel_used });
+
+/// Air data at one state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AirData {
+    /// Geodetic position of the CG.
+    pub pos: Geodetic,
+    /// Atmosphere at the CG.
+    pub atm: AtmosphereState,
+    /// Air-relative velocity, body axes (m/s).
+    pub v_air: Vec3,
+    /// True airspeed (m/s).
+    pub tas: f64,
+    /// Angle of attack (rad).
+    pub alpha: f64,
+    /// Sideslip (rad).
+    pub beta: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure (Pa).
+    pub qbar: f64,
+    /// Calibrated airspeed (m/s).
+    pub cas: f64,
+    /// C_bn (NED → body).
+    pub c_bn: Mat3,
+}
+
+/// Loads broken down by source (body axes, about the CG).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LoadBreakdown {
+    /// Aerodynamic force (N).
+    pub aero_force: Vec3,
+    /// Aerodynamic moment (N·m).
+    pub aero_moment: Vec3,
+    /// Propulsive force (N).
+    pub thrust_force: Vec3,
+    /// Propulsive moment (N·m).
+    pub thrust_moment: Vec3,
+    /// Coefficients of the aerodynamic evaluation.
+    pub coeffs: crate::aero::Coefficients,
+}
+
+/// The airframe model.
+#[derive(Debug, Clone)]
+pub struct Airframe {
+    /// Vehicle data.
+    pub aircraft: Aircraft,
+    /// Equations of motion (Earth model).
+    pub eom: Eom,
+    /// State.
+    pub state: AirframeState,
+    /// Controls.
+    pub controls: Controls,
+    /// External loads at the CG, body axes (the landing gear's force and moment).
+    pub external: Loads,
+    /// Wind, NED (m/s), towards which the air moves.
+    pub wind_ned: Vec3,
+    /// ISA temperature offset (K).
+    pub delta_isa: f64,
+    /// Runway frame for ground effect, radio altitude and gear kinematics.
+    pub runway: Option<RunwayFrame>,
+    /// Use inertial (instead of Earth-relative) body rates in the aerodynamic damping terms.
+    pub damping_uses_inertial_rates: bool,
+}
+
+/// Atmosphere at geometric altitude `h` (clamped to the US76 range).
+pub fn atmosphere_at(h: f64, delta_isa: f64) -> AtmosphereState {
+    atmosphere::at_geometric(h.clamp(atmosphere::Z_MIN, 80_000.0), delta_isa)
+}
+
+impl Airframe {
+    /// A model of `aircraft` over `earth`, at rest at lat = lon = 0, h = 0, with the
+    /// default payload and fuel.
+    pub fn new(aircraft: Aircraft, earth: EarthModel) -> Self {
+        let n = aircraft.engines.len();
+        let mass = aircraft.mass.state_with(aircraft.default_fuel, aircraft.default_payload);
+        let eom = Eom::new(earth);
+        let body = eom.state_from(Geodetic::default(), Vec3::ZERO, (0.0, 0.0, 0.0), Vec3::ZERO);
+        Self {
+            state: AirframeState {
+                body,
+                engines: aircraft.engines.iter().map(|e| e.steady(0.0)).collect(),
+                mass,
+                ..Default::default()
+            },
+            controls: Controls {
+                throttle: vec![0.0; n],
+                reverse: vec![0.0; n],
+                ..Default::default()
+            },
+            aircraft,
+            eom,
+            external: Loads::default(),
+            wind_ned: Vec3::ZERO,
+            delta_isa: 0.0,
+            runway: None,
+            damping_uses_inertial_rates: false,
+        }
+    }
+
+    /// Current mass properties.
+    pub fn mass_props(&self) -> MassProps {
+        self.aircraft.mass.props(&self.state.mass)
+    }
+
+    /// Air data at a rigid-body state.
+    pub fn air_data(&self, s: &RigidBodyState) -> AirData {
+        air_data(&self.eom, s, self.wind_ned, self.delta_isa)
+    }
+
+    /// Height of the ground-effect wing point above the runway plane over span (h/b);
+    /// 10 (no ground effect) without a runway.
+    pub fn h_over_b(&self, s: &RigidBodyState, cg: Vec3) -> f64 {
+        h_over_b(&self.aircraft, self.runway.as_ref(), s, cg)
+    }
+
+    /// Aerodynamic and propulsive loads at a state (engine state held).
+    pub fn load_breakdown(&mut self, s: &RigidBodyState, m: &MassProps) -> LoadBreakdown {
+        compute_loads(self, s, m)
+    }
+
+    /// Set α̇'s memory to the current α (call after changing the state by hand).
+    pub fn reset_alpha_memory(&mut self) {
+        let ad = self.air_data(&self.state.body);
+        self.state.alpha_prev = ad.alpha;
+        self.state.alpha_dot = 0.0;
+    }
+
+    /// Advance by `dt` in `substeps` RK4 steps.
+    pub fn step(&mut self, dt: f64, substeps: usize) {
+        let n = substeps.max(1);
+        let h = dt / n as f64;
+        for _ in 0..n {
+            let m = self.mass_props();
+            let mut body = self.state.body;
+            let eom = self.eom;
+            let external = self.external;
+            eom.rk4_step(&mut body, h, &m, |s| {
+                let b = compute_loads(self, s, &m);
+                Loads {
+                    force: b.aero_force + b.thrust_force + external.force,
+                    moment: b.aero_moment + b.thrust_moment + external.moment,
+                    rotor_momentum: external.rotor_momentum,
+                }
+            });
+            self.state.body = body;
+            // Engines, fuel and α̇ between substeps.
+            let ad = self.air_data(&self.state.body);
+            let amb = EngineAmbient {
+                pressure: ad.atm.p,
+                temperature: ad.atm.t,
+                mach: ad.mach,
+                cas: ad.cas,
+                altitude: ad.pos.h,
+            };
+            let mut ff = 0.0;
+            for (i, e) in self.aircraft.engines.iter().enumerate() {
+                let thr = self.controls.throttle.get(i).copied().unwrap_or(0.0);
+                let rev = self.controls.reverse.get(i).copied().unwrap_or(0.0);
+                e.advance(&mut self.state.engines[i], thr, rev, h);
+                ff += e.output(&self.state.engines[i], &amb).fuel_flow;
+            }
+            self.state.fuel_used += self.aircraft.mass.burn(&mut self.state.mass, ff * h);
+            self.state.alpha_dot = if ad.tas > self.aircraft.aero.reference.min_airspeed {
+                (ad.alpha - self.state.alpha_prev) / h
+            } else {
+                0.0
+            };
+            self.state.alpha_prev = ad.alpha;
+            self.state.time += h;
+        }
+    }
+}
+
+/// Air data for a state over an Earth model, with wind (NED) and ISA offset.
+pub fn air_data(eom: &Eom, s: &RigidBodyState, wind_ned: Vec3, delta_isa: f64) -> AirData {
+    let pos = eom.geodetic(s);
+    let c_ne = environment::wgs84::dcm_ecef_to_ned(pos.lat, pos.lon);
+    let c_bn = c_ne.mul_mat(&s.q_eb.to_dcm()).transpose();
+    let v_air = s.vel_body - c_bn.mul_vec(wind_ned);
+    let tas = v_air.norm();
+    let alpha = v_air.z.atan2(v_air.x);
+    let beta = if tas > 0.0 { (v_air.y / tas).clamp(-1.0, 1.0).asin() } else { 0.0 };
+    let atm = atmosphere_at(pos.h, delta_isa);
+    let mach = tas / atm.a;
+    AirData {
+        pos,
+        atm,
+        v_air,
+        tas,
+        alpha,
+        beta,
+        mach,
+        qbar: 0.5 * atm.rho * tas * tas,
+        cas: atmosphere::cas_from_mach(mach, atm.p),
+        c_bn,
+    }
+}
+
+fn h_over_b(ac: &Aircraft, runway: Option<&RunwayFrame>, s: &RigidBodyState, cg: Vec3) -> f64 {
+    match runway {
+        None => 10.0,
+        Some(f) => {
+            let r = s.pos_ecef + s.q_eb.rotate(ac.wing_point - cg);
+            let h = RunwayFrame::height_above_plane(f.ecef_to_runway(r));
+            h / ac.aero.reference.span
+        }
+    }
+}
+
+fn compute_loads(af: &mut Airframe, s: &RigidBodyState, m: &MassProps) -> LoadBreakdown {
+    let ad = air_data(&af.eom, s, af.wind_ned, af.delta_isa);
+    let rates = if af.damping_uses_inertial_rates { s.omega_bi } else { af.eom.omega_be(s) };
+    let hat = af.aircraft.aero.hat_rates(ad.tas, rates.to_array(), af.state.alpha_dot);
+    let c = &af.controls;
+    let inputs = AeroInputs {
+        alpha: ad.alpha,
+        beta: ad.beta,
+        mach: ad.mach,
+        reynolds: atmosphere::reynolds_number(ad.atm.rho, ad.tas, af.aircraft.aero.reference.chord, ad.atm.mu),
+        altitude: ad.pos.h,
+        flap: c.flap,
+        slat: c.slat,
+        elevator: c.elevator,
+        stabilizer: c.stabilizer,
+        aileron_left: c.aileron_left,
+        aileron_right: c.aileron_right,
+        rudder: c.rudder,
+        spoiler: c.spoiler,
+        gear: c.gear,
+        p_hat: hat[0],
+        q_hat: hat[1],
+        r_hat: hat[2],
+        alpha_dot_hat: hat[3],
+        h_over_b: h_over_b(&af.aircraft, af.runway.as_ref(), s, m.cg),
+    };
+    let coeffs = af.aircraft.aero.coefficients(&inputs);
+    let (f, mo) = af.aircraft.aero.loads(&coeffs, ad.qbar, ad.alpha, ad.beta, m.cg.to_array());
+    let amb = EngineAmbient {
+        pressure: ad.atm.p,
+        temperature: ad.atm.t,
+        mach: ad.mach,
+        cas: ad.cas,
+        altitude: ad.pos.h,
+    };
+    let mut tf = Vec3::ZERO;
+    let mut tm = Vec3::ZERO;
+    for (e, st) in af.aircraft.engines.iter().zip(&af.state.engines) {
+        let out = e.output(st, &amb);
+        let fv = e.direction * out.thrust;
+        tf += fv;
+        tm += (e.position - m.cg).cross(fv);
+    }
+    LoadBreakdown {
+        aero_force: Vec3::from_array(f),
+        aero_moment: Vec3::from_array(mo),
+        thrust_force: tf,
+        thrust_moment: tm,
+        coeffs,
+    }
+}

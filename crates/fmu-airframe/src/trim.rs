@@ -1,0 +1,273 @@
+//! Trimmed initial conditions: steady straight flight, or at rest on the runway.
+//!
+//! Flight trim solves for angle of attack α, elevator δe and a common throttle so that
+//! the body-axis accelerations u̇, ẇ and q̇ vanish in wings-level flight at the given
+//! altitude, true airspeed, heading, flight-path angle and mass (β = 0, φ = 0,
+//! θ = α + γ_air). It uses Newton's method with a forward-difference Jacobian and a
+//! step limit; a solution outside the throttle range or beyond the stall gives a
+//! clear [`TrimError`].
+
+use std::fmt;
+
+use environment::Vec3;
+use environment::runway::RunwayFrame;
+use environment::wgs84::Geodetic;
+
+use crate::model::Airframe;
+
+/// What to trim for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimTarget {
+    /// Latitude (rad).
+    pub lat: f64,
+    /// Longitude (rad).
+    pub lon: f64,
+    /// Geometric altitude above the ellipsoid (m).
+    pub altitude: f64,
+    /// True airspeed (m/s).
+    pub tas: f64,
+    /// True heading (rad).
+    pub heading: f64,
+    /// Air-path flight-path angle (rad, climb positive).
+    pub gamma: f64,
+    /// Total mass (kg): payload kept, fuel adjusted (see `MassData::state_for_mass`).
+    pub mass: f64,
+}
+
+/// The trimmed solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrimResult {
+    /// Angle of attack (rad).
+    pub alpha: f64,
+    /// Pitch attitude (rad).
+    pub theta: f64,
+    /// Elevator (rad).
+    pub elevator: f64,
+    /// Throttle (0…1), same for all engines.
+    pub throttle: f64,
+    /// Net thrust per engine (N).
+    pub thrust_per_engine: f64,
+    /// Total fuel flow (kg/s).
+    pub fuel_flow: f64,
+    /// Lift coefficient.
+    pub cl: f64,
+    /// Drag coefficient.
+    pub cd: f64,
+    /// Aerodynamic lift-to-drag ratio CL/CD.
+    pub lift_to_drag: f64,
+    /// Newton iterations used.
+    pub iterations: usize,
+}
+
+/// Why a trim failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrimError {
+    /// Newton did not converge.
+    NotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Residual norm (m/s², rad/s² scaled).
+        residual: f64,
+    },
+    /// The required thrust is outside idle…take-off thrust.
+    ThrottleLimit {
+        /// Unconstrained throttle the solution asked for.
+        throttle: f64,
+    },
+    /// The required angle of attack is beyond the stall (or absurd).
+    Alpha {
+        /// α asked for (rad).
+        alpha: f64,
+    },
+    /// Singular Jacobian (a control has no effect).
+    Singular,
+    /// The vehicle has no engines.
+    NoEngines,
+}
+
+impl fmt::Display for TrimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TrimError::NotConverged { iterations, residual } => {
+                write!(f, "trim did not converge in {iterations} iterations (residual {residual:e})")
+            }
+            TrimError::ThrottleLimit { throttle } => write!(
+                f,
+                "trim needs throttle {throttle:.3}, outside 0 (idle) … 1 (take-off thrust): not enough thrust or too much"
+            ),
+            TrimError::Alpha { alpha } => {
+                write!(f, "trim needs angle of attack {:.1}°, beyond the usable range", alpha.to_degrees())
+            }
+            TrimError::Singular => write!(f, "trim Jacobian is singular (a control has no effect)"),
+            TrimError::NoEngines => write!(f, "flight trim needs at least one engine"),
+        }
+    }
+}
+
+impl std::error::Error for TrimError {}
+
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(&a);
+    if d.abs() < 1e-30 || !d.is_finite() {
+        return None;
+    }
+    let mut x = [0.0; 3];
+    for (k, xk) in x.iter_mut().enumerate() {
+        let mut m = a;
+        for i in 0..3 {
+            m[i][k] = b[i];
+        }
+        *xk = det(&m) / d;
+    }
+    Some(x)
+}
+
+impl Airframe {
+    fn set_flight_state(&mut self, t: &TrimTarget, alpha: f64, elevator: f64, throttle: f64) {
+        let theta = alpha + t.gamma;
+        let pos = Geodetic::new(t.lat, t.lon, t.altitude);
+        // Air-relative velocity in body axes, plus the wind.
+        let v_air_b = Vec3::new(t.tas * alpha.cos(), 0.0, t.tas * alpha.sin());
+        let c_bn = environment::Mat3::from_euler_321(0.0, theta, t.heading);
+        let v_ned = c_bn.tmul_vec(v_air_b) + self.wind_ned;
+        let mut s = self.eom.state_from(pos, v_ned, (0.0, theta, t.heading), Vec3::ZERO);
+        // No rotation relative to the Earth.
+        s.omega_bi = s.q_eb.rotate_inv(self.eom.omega_ie());
+        self.state.body = s;
+        self.controls.elevator = elevator;
+        for (i, e) in self.aircraft.engines.iter().enumerate() {
+            self.controls.throttle[i] = throttle;
+            self.controls.reverse[i] = 0.0;
+            self.state.engines[i] = e.steady(throttle);
+        }
+        self.state.alpha_prev = alpha;
+        self.state.alpha_dot = 0.0;
+    }
+
+    fn trim_residual(&mut self, t: &TrimTarget, x: [f64; 3]) -> [f64; 3] {
+        // Throttle is solved unconstrained through a linear extension of the thrust map
+        // so Newton sees a smooth function; the limits are checked at the end.
+        let thr = x[2].clamp(0.0, 1.0);
+        self.set_flight_state(t, x[0], x[1], thr);
+        let m = self.mass_props();
+        let s = self.state.body;
+        let b = self.load_breakdown(&s, &m);
+        let extra = (x[2] - thr) * self.aircraft.engines.iter().map(|e| e.max_thrust).sum::<f64>();
+        let loads = crate::eom::Loads {
+            force: b.aero_force + b.thrust_force + Vec3::new(extra, 0.0, 0.0) + self.external.force,
+            moment: b.aero_moment + b.thrust_moment + self.external.moment,
+            rotor_momentum: Vec3::ZERO,
+        };
+        let d = self.eom.derivative(&s, &loads, &m);
+        // Scale q̇ by a nominal 10 m lever so all residuals are in m/s².
+        [d.vel.x, d.vel.z, d.omega.y * 10.0]
+    }
+
+    /// Trim in steady straight flight (see the module documentation). On success the
+    /// model state, controls and engines are set to the trimmed condition.
+    pub fn trim_flight(&mut self, t: &TrimTarget) -> Result<TrimResult, TrimError> {
+        if self.aircraft.engines.is_empty() {
+            return Err(TrimError::NoEngines);
+        }
+        let payload = self.state.mass.payload;
+        self.state.mass = self.aircraft.mass.state_for_mass(t.mass, payload);
+        let mut x = [0.05, 0.0, 0.5];
+        let mut iterations = 0;
+        let mut r = self.trim_residual(t, x);
+        let norm = |r: &[f64; 3]| (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]).sqrt();
+        while norm(&r) > 1e-9 {
+            iterations += 1;
+            if iterations > 50 {
+                // Past the lift peak no α can hold the weight: say so.
+                let cl_at = |af: &mut Airframe, a: f64| {
+                    af.set_flight_state(t, a, x[1], x[2].clamp(0.0, 1.0));
+                    let m = af.mass_props();
+                    let s = af.state.body;
+                    af.load_breakdown(&s, &m).coeffs.cl
+                };
+                if cl_at(self, x[0] + 0.01) <= cl_at(self, x[0]) {
+                    return Err(TrimError::Alpha { alpha: x[0] });
+                }
+                return Err(TrimError::NotConverged { iterations: 50, residual: norm(&r) });
+            }
+            let h = [1e-6, 1e-6, 1e-6];
+            let mut jac = [[0.0; 3]; 3];
+            for k in 0..3 {
+                let mut xp = x;
+                xp[k] += h[k];
+                let rp = self.trim_residual(t, xp);
+                for i in 0..3 {
+                    jac[i][k] = (rp[i] - r[i]) / h[k];
+                }
+            }
+            let dx = solve3(jac, [-r[0], -r[1], -r[2]]).ok_or(TrimError::Singular)?;
+            // Limit the step (α 2°, δe 5°, throttle 0.3).
+            let lim = [0.035, 0.087, 0.3];
+            let scale = (0..3).map(|k| (dx[k].abs() / lim[k]).max(1.0)).fold(1.0, f64::max);
+            for k in 0..3 {
+                x[k] += dx[k] / scale;
+            }
+            if !(-0.2..=0.5).contains(&x[0]) {
+                return Err(TrimError::Alpha { alpha: x[0] });
+            }
+            r = self.trim_residual(t, x);
+        }
+        if !(-1e-9..=1.0 + 1e-9).contains(&x[2]) {
+            return Err(TrimError::ThrottleLimit { throttle: x[2] });
+        }
+        // Beyond the lift peak the solution is on the back of the CL curve.
+        let m = self.mass_props();
+        let s = self.state.body;
+        let b = self.load_breakdown(&s, &m);
+        let mut probe = self.clone();
+        probe.set_flight_state(t, x[0] + 0.01, x[1], x[2].clamp(0.0, 1.0));
+        let s2 = probe.state.body;
+        let cl_up = probe.load_breakdown(&s2, &m).coeffs.cl;
+        if cl_up <= b.coeffs.cl {
+            return Err(TrimError::Alpha { alpha: x[0] });
+        }
+        self.set_flight_state(t, x[0], x[1], x[2].clamp(0.0, 1.0));
+        let out = self.engine_outputs();
+        Ok(TrimResult {
+            alpha: x[0],
+            theta: x[0] + t.gamma,
+            elevator: x[1],
+            throttle: x[2],
+            thrust_per_engine: out.iter().map(|o| o.thrust).sum::<f64>() / out.len() as f64,
+            fuel_flow: out.iter().map(|o| o.fuel_flow).sum(),
+            cl: b.coeffs.cl,
+            cd: b.coeffs.cd,
+            lift_to_drag: b.coeffs.cl / b.coeffs.cd,
+            iterations,
+        })
+    }
+
+    /// Place the aircraft at rest on `runway` at distance `x` (m) from the threshold on
+    /// the centreline, heading along the runway, engines at idle, CG at the data's
+    /// `[ground] cg_height` (3 m if absent) with its `pitch`. The gear FMU settles the
+    /// exact equilibrium.
+    pub fn trim_on_ground(&mut self, runway: RunwayFrame, x: f64) {
+        let (h, pitch) = self.aircraft.ground.map(|g| (g.cg_height, g.pitch)).unwrap_or((3.0, 0.0));
+        let p_e = runway.runway_to_ecef(Vec3::new(x, 0.0, -h));
+        let g = self.eom.earth.ellipsoid().ecef_to_geodetic(p_e);
+        let mut s = self.eom.state_from(g, Vec3::ZERO, (0.0, pitch, runway.runway.heading), Vec3::ZERO);
+        s.pos_ecef = p_e;
+        // Attitude exactly relative to the runway plane: C_eb = C_re^T C_rwy,b.
+        let c_b_rwy = environment::Mat3::from_euler_321(0.0, pitch, 0.0);
+        s.q_eb = environment::Quat::from_dcm(&runway.c_re.transpose().mul_mat(&c_b_rwy.transpose()));
+        s.omega_bi = s.q_eb.rotate_inv(self.eom.omega_ie());
+        self.state.body = s;
+        for (i, e) in self.aircraft.engines.iter().enumerate() {
+            self.controls.throttle[i] = 0.0;
+            self.controls.reverse[i] = 0.0;
+            self.state.engines[i] = e.steady(0.0);
+        }
+        self.runway = Some(runway);
+        self.state.alpha_prev = 0.0;
+        self.state.alpha_dot = 0.0;
+    }
+}

@@ -1,0 +1,678 @@
+//! The flight control system: sensors in, commands out, one call per step.
+#![forbid(unsafe_code)]
+
+use crate::control_laws::{CourseHold, GainSchedule, PitchLoop, RollLoop, Tecs, TecsInput, YawDamper};
+use crate::filters::{clamp, wrap_pi, FirstOrder, RateLimiter};
+use crate::flight_state::{FlightState, StateInputs, StateMachine, Thresholds};
+use crate::mission::{Mission, PhaseKind};
+use crate::modes::{Approach, GroundTrack, Landing, TakeoffPhase, TaxiSpeed, Takeoff};
+use crate::nav::{self, LatLon};
+use crate::trajectory::{Reference, Tracker, Trajectory};
+use crate::units::{DEG, FT, G0, KT, RHO0};
+use snapshot::{impl_snapshot, impl_snapshot_enum, Reader, Snapshot, SnapshotError};
+use std::sync::Arc;
+
+/// Sensor inputs (docs/interfaces.md "Airframe and LandingGear → FlightControl"), SI units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sensors {
+    /// `air.tas` true airspeed (m/s).
+    pub tas: f64,
+    /// `air.cas` calibrated airspeed (m/s).
+    pub cas: f64,
+    /// `air.mach` Mach number.
+    pub mach: f64,
+    /// `air.alpha` angle of attack (rad).
+    pub alpha: f64,
+    /// `air.beta` sideslip (rad).
+    pub beta: f64,
+    /// `air.h_pressure` pressure altitude (m).
+    pub h_pressure: f64,
+    /// `imu.p` roll rate (rad/s).
+    pub p: f64,
+    /// `imu.q` pitch rate (rad/s).
+    pub q: f64,
+    /// `imu.r` yaw rate (rad/s).
+    pub r: f64,
+    /// `imu.ax` specific force, body x (m/s²).
+    pub ax: f64,
+    /// `imu.ay` specific force, body y (m/s²).
+    pub ay: f64,
+    /// `imu.az` specific force, body z (m/s²).
+    pub az: f64,
+    /// `att.phi` bank (rad).
+    pub phi: f64,
+    /// `att.theta` pitch (rad).
+    pub theta: f64,
+    /// `att.psi` true heading (rad).
+    pub psi: f64,
+    /// `nav.lat` geodetic latitude (rad).
+    pub lat: f64,
+    /// `nav.lon` longitude (rad).
+    pub lon: f64,
+    /// `nav.h` altitude above the ellipsoid (m).
+    pub h: f64,
+    /// `nav.vn` north velocity (m/s).
+    pub vn: f64,
+    /// `nav.ve` east velocity (m/s).
+    pub ve: f64,
+    /// `nav.vd` down velocity (m/s).
+    pub vd: f64,
+    /// `nav.gs` ground speed (m/s).
+    pub gs: f64,
+    /// `nav.track` track over ground (rad).
+    pub track: f64,
+    /// `radio.alt` height above the runway (m).
+    pub radio_alt: f64,
+    /// `ils.loc_dev` localizer deviation (rad, + aircraft right of the course).
+    pub loc_dev: f64,
+    /// `ils.gs_dev` glide-slope deviation (rad, + aircraft above the path).
+    pub gs_dev: f64,
+    /// `ils.valid` both ILS signals valid.
+    pub ils_valid: bool,
+    /// `gear.wow` weight on wheels.
+    pub wow: bool,
+}
+
+/// Commands (docs/interfaces.md: FlightControl → Actuators, Airframe, LandingGear).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Commands {
+    /// `cmd.elevator` (rad, TE down +).
+    pub elevator: f64,
+    /// `cmd.stabilizer` (rad, TE down + = nose-down trim).
+    pub stabilizer: f64,
+    /// `cmd.aileron.left` (rad, TE down +).
+    pub aileron_left: f64,
+    /// `cmd.aileron.right` (rad, TE down +).
+    pub aileron_right: f64,
+    /// `cmd.rudder` (rad, TE left +).
+    pub rudder: f64,
+    /// `cmd.spoiler` (rad, up +).
+    pub spoiler: f64,
+    /// `cmd.flap` (rad).
+    pub flap: f64,
+    /// `eng.1.throttle`, `eng.2.throttle` (0..1).
+    pub throttle: [f64; 2],
+    /// `eng.1.reverse`, `eng.2.reverse` (0..1).
+    pub reverse: [f64; 2],
+    /// `brake.left` (0..1).
+    pub brake_left: f64,
+    /// `brake.right` (0..1).
+    pub brake_right: f64,
+    /// `steer.cmd` nose-wheel angle (rad, + turns right).
+    pub steer: f64,
+    /// `gear.down`.
+    pub gear_down: bool,
+}
+impl_snapshot!(Commands {
+    elevator,
+    stabilizer,
+    aileron_left,
+    aileron_right,
+    rudder,
+    spoiler,
+    flap,
+    throttle,
+    reverse,
+    brake_left,
+    brake_right,
+    steer,
+    gear_down
+});
+
+/// Guidance outputs for monitoring (the FMS commands of paper §4.2 and the attitude demands).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Guidance {
+    /// Altitude command above mean sea level (m).
+    pub h_cmd: f64,
+    /// Flight-path-angle command (rad).
+    pub gamma_cmd: f64,
+    /// Speed command (m/s).
+    pub v_cmd: f64,
+    /// Course command (rad).
+    pub chi_cmd: f64,
+    /// Sideslip command (rad).
+    pub beta_cmd: f64,
+    /// Pitch-attitude demand (rad).
+    pub theta_cmd: f64,
+    /// Bank demand (rad).
+    pub phi_cmd: f64,
+    /// Reference time on the plan (s).
+    pub t_ref: f64,
+    /// Along-track distance from the departure point (m).
+    pub along_track: f64,
+    /// Cross-track distance, right positive (m).
+    pub cross_track: f64,
+    /// Distance to the destination threshold along the track (m).
+    pub dist_to_threshold: f64,
+}
+impl_snapshot!(Guidance {
+    h_cmd,
+    gamma_cmd,
+    v_cmd,
+    chi_cmd,
+    beta_cmd,
+    theta_cmd,
+    phi_cmd,
+    t_ref,
+    along_track,
+    cross_track,
+    dist_to_threshold
+});
+
+/// Operating mode of the FCS (FMI parameter `mode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FcsMode {
+    /// Fly the mission.
+    #[default]
+    Mission = 1,
+    /// Reject the take-off when the ground speed passes the decision speed.
+    RejectedTakeoff = 2,
+}
+impl_snapshot_enum!(FcsMode { FcsMode::Mission, FcsMode::RejectedTakeoff });
+
+/// Parameters of the FCS (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FcsParams {
+    /// Operating mode.
+    pub mode: FcsMode,
+    /// Decision speed of the rejected take-off, ground speed (m/s).
+    pub decision_speed: f64,
+    /// Rotation speed VR (m/s CAS).
+    pub vr: f64,
+    /// V2 (m/s CAS).
+    pub v2: f64,
+    /// Final approach speed (m/s CAS).
+    pub v_app: f64,
+    /// Weight-to-maximum-thrust ratio at sea level (throttle gain of the TECS).
+    pub weight_to_thrust: f64,
+    /// Bank limit of the lateral autopilot (rad).
+    pub phi_max: f64,
+    /// Take-off flap (rad).
+    pub flap_takeoff: f64,
+    /// Landing flap (rad).
+    pub flap_landing: f64,
+}
+
+impl Default for FcsParams {
+    fn default() -> Self {
+        Self {
+            mode: FcsMode::Mission,
+            // The paper's RTO matches an abort at ≈ 95–100 kt (aircraft-data.md §6).
+            decision_speed: 100.0 * KT,
+            vr: 142.0 * KT,
+            v2: 147.0 * KT,
+            v_app: 137.0 * KT,
+            weight_to_thrust: 2.7,
+            phi_max: 45.0 * DEG,
+            flap_takeoff: 10.0 * DEG,
+            flap_landing: 35.0 * DEG,
+        }
+    }
+}
+
+/// Run-time state of the FCS (everything that a snapshot must restore).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FcsState {
+    /// Time since start (s).
+    pub time: f64,
+    /// Whether the first step has run.
+    pub started: bool,
+    /// Trajectory follower.
+    pub tracker: Tracker,
+    /// Flight-phase machine.
+    pub sm: StateMachine,
+    /// Pitch loop.
+    pub pitch: PitchLoop,
+    /// Roll loop.
+    pub roll: RollLoop,
+    /// Course hold.
+    pub course: CourseHold,
+    /// Yaw damper.
+    pub yd: YawDamper,
+    /// TECS.
+    pub tecs: Tecs,
+    /// Taxi speed.
+    pub taxi: TaxiSpeed,
+    /// Take-off.
+    pub takeoff: Takeoff,
+    /// Approach.
+    pub approach: Approach,
+    /// Landing.
+    pub landing: Landing,
+    /// Pitch-command smoothing (mode transitions).
+    pub theta_smooth: RateLimiter,
+    /// Flap command rate limit.
+    pub flap: RateLimiter,
+    /// Speed derivative filter.
+    pub vdot: FirstOrder,
+    /// Previous TAS (m/s).
+    pub tas_prev: f64,
+    /// Rejected take-off active.
+    pub rto: bool,
+    /// Previous state (for entry actions).
+    pub prev_state: FlightState,
+    /// Last commands.
+    pub cmd: Commands,
+    /// Last guidance outputs.
+    pub guidance: Guidance,
+}
+impl_snapshot!(FcsState {
+    time,
+    started,
+    tracker,
+    sm,
+    pitch,
+    roll,
+    course,
+    yd,
+    tecs,
+    taxi,
+    takeoff,
+    approach,
+    landing,
+    theta_smooth,
+    flap,
+    vdot,
+    tas_prev,
+    rto,
+    prev_state,
+    cmd,
+    guidance
+});
+
+/// The flight control system.
+#[derive(Debug, Clone)]
+pub struct Fcs {
+    /// Trajectory (read-only after construction, shared).
+    pub traj: Arc<Trajectory>,
+    /// Parameters.
+    pub params: FcsParams,
+    /// Inner-loop gain schedule.
+    pub sched: GainSchedule,
+    /// Ground path tracking gains.
+    pub ground: GroundTrack,
+    /// Run-time state.
+    pub st: FcsState,
+}
+
+impl Snapshot for Fcs {
+    fn save(&self, out: &mut Vec<u8>) {
+        self.st.save(out);
+    }
+    fn load(&mut self, input: &mut Reader<'_>) -> Result<(), SnapshotError> {
+        self.st.load(input)
+    }
+}
+
+impl Fcs {
+    /// Build the FCS for `mission` (computes the trajectory; allocates once).
+    pub fn new(mission: &Mission, params: FcsParams) -> Self {
+        let traj = Arc::new(Trajectory::new(mission));
+        let mut st = FcsState {
+            sm: StateMachine::new(Thresholds::default()),
+            theta_smooth: RateLimiter::new(3.0 * DEG),
+            flap: RateLimiter::new(1.0 * DEG),
+            vdot: FirstOrder::new(0.5),
+            ..Default::default()
+        };
+        st.course.phi_max = params.phi_max;
+        st.takeoff.vr = params.vr;
+        st.takeoff.v2 = params.v2;
+        st.tracker = Tracker::new(0.0);
+        Self { traj, params, sched: GainSchedule::default(), ground: GroundTrack::default(), st }
+    }
+
+    /// Current flight state.
+    pub fn state(&self) -> FlightState {
+        self.st.sm.state
+    }
+    /// Last commands.
+    pub fn commands(&self) -> &Commands {
+        &self.st.cmd
+    }
+    /// Last guidance outputs.
+    pub fn guidance(&self) -> &Guidance {
+        &self.st.guidance
+    }
+    /// End condition: landed (or take-off rejected) and stopped.
+    pub fn finished(&self) -> bool {
+        self.st.sm.finished
+    }
+
+    /// Initialise the reference time from the initial conditions (call before the
+    /// first step if the simulation does not start at the gate).
+    pub fn initialise(&mut self, s: &Sensors) {
+        let (s_ac, _) = self.traj.along_cross(LatLon { lat: s.lat, lon: s.lon });
+        let t = if s.wow && s.gs < 1.0 && s_ac.abs() < 50.0 { 0.0 } else { self.traj.t_of_s(s_ac) };
+        self.st.tracker = Tracker::new(t);
+        self.st.tas_prev = s.tas;
+        self.st.started = false;
+    }
+
+    /// Advance the FCS by `dt` (s) with sensor values `s`; updates [`Fcs::commands`].
+    pub fn step(&mut self, s: &Sensors, dt: f64) {
+        let dt = dt.max(1e-6);
+        let traj = Arc::clone(&self.traj);
+        let rw = &traj.runway;
+        let st = &mut self.st;
+        st.time += dt;
+        // Derived signals.
+        let pos = LatLon { lat: s.lat, lon: s.lon };
+        let (s_ac, xtk) = traj.along_cross(pos);
+        let dist_thr = traj.threshold_s - s_ac;
+        let h_aal = s.h - rw.elevation;
+        let height = if s.radio_alt.is_finite() && s.radio_alt < 1500.0 { s.radio_alt } else { h_aal };
+        let qbar = 0.5 * RHO0 * s.cas * s.cas;
+        let k = self.sched.factor(qbar);
+        let h_dot = -s.vd;
+        let v = s.tas.max(1.0);
+        let raw_vdot = if st.started { (s.tas - st.tas_prev) / dt } else { 0.0 };
+        let v_dot = st.vdot.step(raw_vdot, dt);
+        st.tas_prev = s.tas;
+        let gamma = if s.gs > 10.0 { (h_dot / v).clamp(-1.0, 1.0).asin() } else { 0.0 };
+
+        // Trajectory reference with state feedback.
+        st.tracker.clock_only = matches!(st.sm.state, FlightState::UN | FlightState::RU);
+        let t_ref = st.tracker.update(&traj, s_ac, s.gs, dt);
+        let rf: Reference = traj.reference(t_ref, s_ac);
+        let plan_finished = t_ref >= traj.touchdown_time;
+
+        // Flight-phase state machine.
+        let inputs = StateInputs {
+            wow: s.wow,
+            gs: s.gs,
+            cas: s.cas,
+            height,
+            h_dot,
+            phi: s.phi,
+            q: s.q,
+            dist_to_threshold: dist_thr,
+            planned: rf.kind,
+            h_err: rf.alt - s.h,
+            h_dot_ref: rf.h_dot,
+            plan_finished,
+            rto: st.rto,
+        };
+        let state = st.sm.update(&inputs, dt);
+        let entered = state != st.prev_state || !st.started;
+        st.started = true;
+
+        // Rejected take-off trigger.
+        if self.params.mode == FcsMode::RejectedTakeoff
+            && state == FlightState::TO
+            && s.wow
+            && !st.sm.airborne
+            && s.gs > self.params.decision_speed
+            && !st.rto
+        {
+            st.rto = true;
+            st.takeoff.reject(s.gs);
+        }
+
+        let mut cmd = Commands { gear_down: true, stabilizer: st.cmd.stabilizer, ..Default::default() };
+        let mut g = Guidance {
+            h_cmd: rf.alt,
+            gamma_cmd: rf.gamma,
+            v_cmd: rf.v,
+            chi_cmd: rf.chi,
+            beta_cmd: rf.beta,
+            t_ref,
+            along_track: s_ac,
+            cross_track: xtk,
+            dist_to_threshold: dist_thr,
+            ..Default::default()
+        };
+        // Outer-loop demands of this step.
+        let mut theta_c: Option<f64> = None;
+        let mut throttle = 0.0;
+        let mut in_air_lateral = false;
+        let mut ground_lateral = false;
+        let mut flap_c = 0.0;
+        let mut trim_active = false;
+
+        match state {
+            FlightState::UN | FlightState::RU => {
+                cmd.brake_left = 1.0;
+                cmd.brake_right = 1.0;
+                st.taxi.thr.reset(0.0);
+            }
+            FlightState::TA => {
+                let v_c = if st.sm.landed && t_ref >= traj.end_time - 1e-6 { 0.0 } else { rf.v.min(15.0) };
+                let (thr, brk) = st.taxi.step(v_c, s.gs, dt);
+                throttle = thr;
+                cmd.brake_left = brk;
+                cmd.brake_right = brk;
+                g.v_cmd = v_c;
+                ground_lateral = true;
+                flap_c = if st.sm.landed { 0.0 } else { self.params.flap_takeoff };
+            }
+            FlightState::TO => {
+                if entered {
+                    st.takeoff.phase = if st.rto { TakeoffPhase::Rejected } else { TakeoffPhase::Roll };
+                    st.takeoff.thr.reset(st.cmd.throttle[0]);
+                }
+                let d = st.takeoff.step(s.cas, s.gs, s.theta, st.sm.wow.out, dt);
+                throttle = d.throttle;
+                cmd.reverse = [d.reverse; 2];
+                cmd.brake_left = d.brake;
+                cmd.brake_right = d.brake;
+                cmd.spoiler = d.spoiler;
+                theta_c = d.theta_c;
+                g.v_cmd = d.v_c;
+                flap_c = self.params.flap_takeoff;
+                if st.takeoff.phase == TakeoffPhase::ClimbOut {
+                    in_air_lateral = true;
+                    cmd.gear_down = !(height > 50.0 * FT && h_dot > 1.0) && st.cmd.gear_down;
+                } else {
+                    ground_lateral = true;
+                }
+            }
+            FlightState::CL | FlightState::CR | FlightState::DE => {
+                if entered {
+                    st.tecs.reset(st.cmd.throttle[0], s.theta);
+                }
+                st.tecs.idle = 0.0;
+                st.tecs.max = if state == FlightState::CL { 1.0 } else { 0.95 };
+                let out = st.tecs.step(
+                    &TecsInput {
+                        h_c: rf.alt,
+                        h: s.h,
+                        h_dot_ff: rf.h_dot,
+                        h_dot,
+                        v_c: rf.v,
+                        v: s.tas,
+                        v_dot_ff: rf.v_dot,
+                        v_dot,
+                        gamma_override: None,
+                        k_throttle: self.params.weight_to_thrust / nav::density_ratio(s.h.max(0.0)).powf(0.75),
+                    },
+                    dt,
+                );
+                throttle = out.throttle;
+                theta_c = Some(out.theta_c);
+                g.gamma_cmd = st.tecs.gamma_c;
+                in_air_lateral = true;
+                cmd.gear_down = false;
+                flap_c = if s.cas < 190.0 * KT && height < 3000.0 { self.params.flap_takeoff } else { 0.0 };
+                trim_active = true;
+            }
+            FlightState::AP => {
+                if entered {
+                    st.tecs.reset(st.cmd.throttle[0], s.theta);
+                    st.approach = Approach { ..st.approach };
+                }
+                // Speed: the plan's speed, decelerating to V_app inside 8 km of the threshold.
+                let v_cap = self.params.v_app + ((dist_thr - 8000.0).max(0.0) * 0.006);
+                let v_c = rf.v.min(v_cap).max(self.params.v_app);
+                g.v_cmd = v_c;
+                // Vertical deviation from the glide path (ILS, else runway geometry).
+                let gp_x = 15.24 / rw.glide_slope.tan(); // GP antenna for a 50 ft RDH
+                let d_gpi = (dist_thr + gp_x).max(1.0);
+                let d_v = if s.ils_valid { d_gpi * s.gs_dev.tan() } else { h_aal - d_gpi * rw.glide_slope.tan() };
+                let gp_alt = rw.elevation + d_gpi * rw.glide_slope.tan();
+                if !st.approach.gs_captured && d_v.abs() < (0.004 * d_gpi).max(15.0) && dist_thr < 30_000.0 {
+                    st.approach.gs_captured = true;
+                }
+                if !st.approach.loc_captured && (s.ils_valid && s.loc_dev.abs() < 2.0 * DEG || xtk.abs() < 200.0) {
+                    st.approach.loc_captured = true;
+                }
+                // Flare.
+                if !st.approach.flare && st.approach.gs_captured && height < st.approach.flare_height {
+                    st.approach.engage_flare(height, (-h_dot).max(0.0), s.gs, gamma, s.theta);
+                }
+                if st.approach.flare && height < st.approach.retard_height && !st.approach.retard {
+                    st.approach.retard = true;
+                    st.approach.retard_ramp.reset(st.cmd.throttle[0]);
+                }
+                let gamma_override = if st.approach.flare {
+                    None
+                } else if st.approach.gs_captured {
+                    Some(Approach::glide_gamma(rw.glide_slope, d_v, v))
+                } else {
+                    None
+                };
+                st.tecs.idle = 0.0;
+                st.tecs.max = 1.0;
+                let out = st.tecs.step(
+                    &TecsInput {
+                        h_c: rf.alt.max(gp_alt),
+                        h: s.h,
+                        h_dot_ff: rf.h_dot.min(0.0),
+                        h_dot,
+                        v_c,
+                        v: s.tas,
+                        v_dot_ff: 0.0,
+                        v_dot,
+                        gamma_override,
+                        k_throttle: self.params.weight_to_thrust / nav::density_ratio(s.h.max(0.0)).powf(0.75),
+                    },
+                    dt,
+                );
+                throttle = out.throttle;
+                theta_c = Some(out.theta_c);
+                g.gamma_cmd = st.tecs.gamma_c;
+                if st.approach.flare {
+                    let a = &mut st.approach;
+                    a.t_flare += dt;
+                    let hdot_c = a.flare_hdot(height, s.gs);
+                    let gamma_flare = (hdot_c / v).clamp(-0.2, 0.1);
+                    // Fade from the glide path to the flare law over 1.5 s.
+                    let w = (a.t_flare / 1.5).min(1.0);
+                    let gamma_c = (1.0 - w) * a.gamma_engage + w * gamma_flare;
+                    let corr = a.flare_pi.step(gamma_c - gamma, 0.0, dt);
+                    theta_c = Some(clamp(a.theta_engage + (gamma_c - a.gamma_engage) + corr, -2.0 * DEG, 10.0 * DEG));
+                    g.gamma_cmd = gamma_c;
+                    if a.retard {
+                        throttle = a.retard_ramp.step(0.0, dt);
+                    }
+                }
+                // Lateral: localizer (or runway centreline from navigation).
+                in_air_lateral = true;
+                let y = if st.approach.loc_captured && s.ils_valid {
+                    (dist_thr + rw.length + 300.0).max(100.0) * s.loc_dev.tan()
+                } else {
+                    xtk
+                };
+                let l = (v * 15.0).clamp(300.0, 3000.0);
+                g.chi_cmd = rf.chi - (y / l).atan().clamp(-30.0 * DEG, 30.0 * DEG);
+                cmd.gear_down = height < 2000.0 * FT || dist_thr < 15_000.0;
+                flap_c = if v_c < 150.0 * KT {
+                    self.params.flap_landing
+                } else if v_c < 175.0 * KT {
+                    20.0 * DEG
+                } else if v_c < 205.0 * KT {
+                    self.params.flap_takeoff
+                } else {
+                    0.0
+                };
+                trim_active = !st.approach.flare;
+            }
+            FlightState::LD => {
+                if entered {
+                    st.landing.touchdown(s.theta);
+                }
+                let d = st.landing.step(s.gs, s.theta, -s.ax, dt);
+                throttle = d.throttle;
+                cmd.reverse = [d.reverse; 2];
+                cmd.brake_left = d.brake;
+                cmd.brake_right = d.brake;
+                cmd.spoiler = d.spoiler;
+                theta_c = d.theta_c;
+                g.v_cmd = 0.0;
+                ground_lateral = true;
+                flap_c = self.params.flap_landing;
+            }
+        }
+
+        // Pitch: attitude loop when a pitch demand exists, else elevator neutral.
+        match theta_c {
+            Some(th) => {
+                if st.theta_smooth.y == 0.0 && entered {
+                    st.theta_smooth.reset(s.theta);
+                }
+                let th = st.theta_smooth.step(th, dt);
+                cmd.elevator = st.pitch.step(th, s.theta, s.q, k, dt);
+                g.theta_cmd = th;
+            }
+            None => {
+                st.theta_smooth.reset(s.theta);
+                st.pitch.reset(0.0, k);
+                cmd.elevator = 0.0;
+                g.theta_cmd = s.theta;
+            }
+        }
+        // Stabiliser auto-trim offloads the elevator in flight (≤ 0.3 °/s); on ground 0.
+        if trim_active {
+            let rate = clamp(0.2 * cmd.elevator, -0.3 * DEG, 0.3 * DEG);
+            cmd.stabilizer = clamp(st.cmd.stabilizer + rate * dt, -13.5 * DEG, 4.0 * DEG);
+        } else if state.on_ground() || state == FlightState::TO && !st.sm.airborne {
+            cmd.stabilizer = RateLimiter { rise: 0.5 * DEG, fall: 0.5 * DEG, y: st.cmd.stabilizer }.step(0.0, dt);
+        }
+
+        // Lateral.
+        let r_turn = if v > 30.0 { G0 * s.phi.sin() * s.theta.cos() / v } else { 0.0 };
+        if in_air_lateral {
+            if state != FlightState::AP {
+                let l = (v * 20.0).max(1000.0);
+                g.chi_cmd = rf.chi - (xtk / l).atan().clamp(-30.0 * DEG, 30.0 * DEG);
+            }
+            let (mut phi_c, mut p_c) = st.course.step(g.chi_cmd, s.track, v, dt);
+            if st.approach.flare || (state == FlightState::TO) {
+                // Wings level near the ground.
+                phi_c = clamp(phi_c, -10.0 * DEG, 10.0 * DEG);
+                p_c = 0.0;
+            }
+            let da = st.roll.step(phi_c, p_c, s.phi, s.p, k, dt);
+            cmd.aileron_left = da;
+            cmd.aileron_right = -da;
+            cmd.rudder = st.yd.step(s.r, r_turn, s.beta, rf.beta, k, dt);
+            g.phi_cmd = phi_c;
+        } else {
+            st.course.rate.reset(s.phi);
+            st.roll.pi.reset(0.0);
+        }
+        if ground_lateral {
+            let y = if state == FlightState::LD && s.ils_valid {
+                (dist_thr + rw.length + 300.0).max(100.0) * s.loc_dev.tan()
+            } else {
+                xtk
+            };
+            let (steer, rud) = self.ground.step(y, rf.chi, s.psi, s.r, s.gs, k);
+            cmd.steer = steer;
+            cmd.rudder = rud;
+            // Ailerons hold wings level on the ground (roll loop, no course).
+            let da = st.roll.step(0.0, 0.0, s.phi, s.p, k, dt);
+            cmd.aileron_left = da;
+            cmd.aileron_right = -da;
+            g.chi_cmd = wrap_pi(rf.chi - (y / (3.0 * s.gs).max(30.0)).atan());
+        }
+        cmd.flap = st.flap.step(flap_c, dt);
+        cmd.throttle = [clamp(throttle, 0.0, 1.0); 2];
+        cmd.brake_left = clamp(cmd.brake_left, 0.0, 1.0);
+        cmd.brake_right = clamp(cmd.brake_right, 0.0, 1.0);
+        st.prev_state = state;
+        st.cmd = cmd;
+        st.guidance = g;
+        let _ = PhaseKind::Landing;
+    }
+}

@@ -1,0 +1,446 @@
+//! The three-leg gear set: kinematics in, total force and moment at the CG (body axes) out.
+//!
+//! # Geometry
+//! Leg positions come from the data file in the structural frame R; with the CG position `mass.cg`
+//! (also in R) the arm of a leg is `r = position − cg` in body axes. The strut strokes along body z.
+//! The kinematics relative to the runway (`kin.rwy.*`) place the tyre over the runway plane; contact
+//! forces act at the ground point below the wheel in the *ground-projected* wheel frame: x along the
+//! wheel's heading (body heading plus steering) in the runway plane, y to its right, z the runway normal.
+//!
+//! # Co-simulation integration
+//! [`GearSet::step`] advances the gear over one communication step `dt` in `n = ⌈dt / substep⌉` equal
+//! sub-steps (0.5 ms by default). Over the step the airframe motion is *extrapolated* from the inputs at
+//! the start of the step: body velocity and body rates held constant, attitude integrated from the rates,
+//! position integrated from the velocity. The stiff internal states (unsprung mass on the tyre, orifice
+//! and end stops, wheel spin against the elastic patch) use a linearly implicit (A-stable) sub-step, the
+//! wheel lock uses the hybrid Otter mode logic. The outputs are the values at the end of the step, i.e.
+//! the force predicted for the next communication point, which the airframe holds over its next step.
+//! The airframe therefore only "sees" the soft modes of the aircraft on its gear (heave ≈ 1 Hz, pitch,
+//! and the patch modes, which are damped relative to the supported mass); see the crate README for the
+//! step-size study.
+
+use crate::brake::{AntiSkid, Brake};
+use crate::data::{GearData, LegData};
+use crate::friction::Mode;
+use crate::math::{Dcm, V3, add, cross, dot, euler_rates, scale, sub};
+use crate::runway_condition::RunwayCondition;
+use crate::steering::Steering;
+use crate::strut::{StrutState, TyreLoad};
+use crate::tyre::{PatchInput, Wheel};
+use snapshot::impl_snapshot;
+
+/// Number of legs.
+pub const LEGS: usize = 3;
+/// Index of the nose gear.
+pub const NOSE: usize = 0;
+/// Index of the left main gear.
+pub const LEFT: usize = 1;
+/// Index of the right main gear.
+pub const RIGHT: usize = 2;
+
+/// Aircraft kinematics relative to the runway (docs/interfaces.md, `kin.rwy.*` and `mass.cg.*`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Kinematics {
+    /// CG position in the runway frame (m; z down, so z < 0 above the runway): `kin.rwy.x/y/z`.
+    pub pos: V3,
+    /// Attitude relative to the runway frame, 3-2-1 (φ, θ, ψ) (rad): `kin.rwy.phi/theta/psi`.
+    pub euler: V3,
+    /// CG velocity relative to the runway, body axes (u, v, w) (m/s): `kin.rwy.u/v/w`.
+    pub vel: V3,
+    /// Body angular velocity relative to the runway frame (p, q, r) (rad/s): `kin.rwy.p/q/r`.
+    pub rates: V3,
+    /// CG position relative to the structural reference R, body axes (m): `mass.cg.x/y/z`.
+    pub cg: V3,
+}
+
+/// Inputs of one communication step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GearInputs {
+    /// Kinematics at the start of the step.
+    pub kin: Kinematics,
+    /// Left brake command 0..1 (`brake.left`).
+    pub brake_left: f64,
+    /// Right brake command 0..1 (`brake.right`).
+    pub brake_right: f64,
+    /// Nose-wheel steering command (rad, positive turns right) (`steer.cmd`).
+    pub steer_cmd: f64,
+    /// Gear down and locked (`gear.down`); when false the gear exerts no force.
+    pub gear_down: bool,
+}
+
+impl Default for GearInputs {
+    fn default() -> Self {
+        Self {
+            kin: Kinematics::default(),
+            brake_left: 0.0,
+            brake_right: 0.0,
+            steer_cmd: 0.0,
+            gear_down: true,
+        }
+    }
+}
+
+/// Outputs of one leg.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LegOutputs {
+    /// Ground force on the aircraft, body axes (N) (`gear.<leg>.force.x/y/z`).
+    pub force: V3,
+    /// Strut stroke, 0 = fully extended (m).
+    pub strut_deflection: f64,
+    /// Strut stroke rate (m/s, positive compressing).
+    pub strut_rate: f64,
+    /// Strut force (N, positive compression).
+    pub strut_force: f64,
+    /// Tyre vertical deflection (m).
+    pub tyre_deflection: f64,
+    /// Normal force between tyre and runway (N).
+    pub normal_force: f64,
+    /// Wheel spin rate (rad/s).
+    pub wheel_speed: f64,
+    /// Longitudinal slip ratio (positive braking).
+    pub slip: f64,
+    /// Slip angle (rad).
+    pub slip_angle: f64,
+    /// Brake torque applied after anti-skid (N·m).
+    pub brake_torque: f64,
+    /// Steering angle (rad).
+    pub steer_angle: f64,
+    /// Maximum friction coefficient at the current speed.
+    pub mu_max: f64,
+    /// Debounced weight on wheels.
+    pub wow: bool,
+    /// Wheel lock mode (Stuck = wheel held by brake / rolling resistance).
+    pub wheel_mode: Mode,
+    /// Longitudinal patch mode (Stuck = adhesion, Forward/Backward = sliding).
+    pub patch_mode_x: Mode,
+    /// Lateral patch mode.
+    pub patch_mode_y: Mode,
+}
+
+impl_snapshot!(LegOutputs {
+    force,
+    strut_deflection,
+    strut_rate,
+    strut_force,
+    tyre_deflection,
+    normal_force,
+    wheel_speed,
+    slip,
+    slip_angle,
+    brake_torque,
+    steer_angle,
+    mu_max,
+    wow,
+    wheel_mode,
+    patch_mode_x,
+    patch_mode_y
+});
+
+/// Outputs of the gear set.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GearOutputs {
+    /// Total gear force at the CG, body axes (N) (`gear.force.x/y/z`).
+    pub force: V3,
+    /// Total gear moment about the CG, body axes (N·m) (`gear.moment.l/m/n`).
+    pub moment: V3,
+    /// Weight on wheels, any gear, debounced (`gear.wow`).
+    pub wow: bool,
+    /// Per-leg outputs, nose, left, right.
+    pub legs: [LegOutputs; LEGS],
+}
+
+impl_snapshot!(GearOutputs {
+    force,
+    moment,
+    wow,
+    legs
+});
+
+/// Debounced boolean.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Debounce {
+    /// Debounced state.
+    pub state: bool,
+    /// Time the raw signal has disagreed with the state (s).
+    pub timer: f64,
+}
+
+impl_snapshot!(Debounce { state, timer });
+
+impl Debounce {
+    /// Update with the raw signal over `h`.
+    pub fn update(&mut self, raw: bool, on_delay: f64, off_delay: f64, h: f64) -> bool {
+        if raw == self.state {
+            self.timer = 0.0;
+        } else {
+            self.timer += h;
+            let limit = if raw { on_delay } else { off_delay };
+            if self.timer >= limit - 1e-12 {
+                self.state = raw;
+                self.timer = 0.0;
+            }
+        }
+        self.state
+    }
+}
+
+/// Run-time state of one leg.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Leg {
+    /// Strut and unsprung mass.
+    pub strut: StrutState,
+    /// Wheel and contact patch.
+    pub wheel: Wheel,
+    /// Brake.
+    pub brake: Brake,
+    /// Steering.
+    pub steering: Steering,
+    /// Weight-on-wheels debounce.
+    pub wow: Debounce,
+}
+
+impl_snapshot!(Leg {
+    strut,
+    wheel,
+    brake,
+    steering,
+    wow
+});
+
+/// The gear set: data, parameters and run-time state. Stepping does not allocate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearSet {
+    data: GearData,
+    /// Runway condition (parameter).
+    pub runway: RunwayCondition,
+    /// Anti-skid model (parameter).
+    pub anti_skid: AntiSkid,
+    legs: [Leg; LEGS],
+    out: GearOutputs,
+    time: f64,
+}
+
+impl snapshot::Snapshot for GearSet {
+    fn save(&self, out: &mut Vec<u8>) {
+        self.legs.save(out);
+        self.out.save(out);
+        self.time.save(out);
+    }
+    fn load(&mut self, input: &mut snapshot::Reader<'_>) -> Result<(), snapshot::SnapshotError> {
+        self.legs.load(input)?;
+        self.out.load(input)?;
+        self.time.load(input)
+    }
+}
+
+/// Horizontal heading of a runway-frame vector.
+fn heading(v: V3) -> f64 {
+    v[1].atan2(v[0])
+}
+
+impl GearSet {
+    /// A gear set with the given data on a dry runway, fully modulating anti-skid, all states at rest
+    /// (struts extended, wheels still).
+    pub fn new(data: GearData) -> Self {
+        Self {
+            data,
+            runway: RunwayCondition::dry(),
+            anti_skid: AntiSkid::FullyModulating,
+            legs: [Leg::default(); LEGS],
+            out: GearOutputs::default(),
+            time: 0.0,
+        }
+    }
+
+    /// The data the set was built from.
+    pub fn data(&self) -> &GearData {
+        &self.data
+    }
+
+    /// Outputs of the last step.
+    pub fn outputs(&self) -> &GearOutputs {
+        &self.out
+    }
+
+    /// Per-leg run-time state (read only).
+    pub fn legs(&self) -> &[Leg; LEGS] {
+        &self.legs
+    }
+
+    /// Time advanced so far (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Set every wheel to free rolling at the ground speed implied by `kin` (use at initialisation of a
+    /// rolling aircraft, e.g. a take-off or rejected take-off started at speed).
+    pub fn spin_wheels_to(&mut self, kin: &Kinematics) {
+        let c = Dcm::from_euler(kin.euler[0], kin.euler[1], kin.euler[2]);
+        let vr = c.to_runway(kin.vel);
+        let xb = c.to_runway([1.0, 0.0, 0.0]);
+        for (leg, d) in self.legs.iter_mut().zip(self.data.legs.iter()) {
+            let psi = heading(xb) + leg.steering.angle;
+            let vx = vr[0] * psi.cos() + vr[1] * psi.sin();
+            leg.wheel.omega = vx / d.tyre.radius;
+        }
+    }
+
+    /// Advance by the communication step `dt` (s) with the inputs at the start of the step; returns the
+    /// outputs at the end of the step. No allocation.
+    pub fn step(&mut self, inputs: &GearInputs, dt: f64) -> &GearOutputs {
+        if !(dt > 0.0) || !dt.is_finite() {
+            return &self.out;
+        }
+        let substep = self.data.common.substep;
+        let n = ((dt / substep).ceil() as usize).max(1);
+        let h = dt / n as f64;
+        let kin = inputs.kin;
+        let mut euler = kin.euler;
+        let mut pos = kin.pos;
+        let commands = [0.0, inputs.brake_left, inputs.brake_right];
+        let mut legs_out = self.out.legs;
+        for _ in 0..n {
+            // Extrapolate the airframe over the sub-step (end-of-sub-step values).
+            let er = euler_rates(euler, kin.rates);
+            euler = add(euler, scale(er, h));
+            let c = Dcm::from_euler(euler[0], euler[1], euler[2]);
+            pos = add(pos, scale(c.to_runway(kin.vel), h));
+            for i in 0..LEGS {
+                let d = self.data.legs[i];
+                legs_out[i] = self.step_leg(i, &d, inputs, commands[i], &c, pos, h);
+            }
+        }
+        // Totals at the CG.
+        let mut force = [0.0; 3];
+        let mut moment = [0.0; 3];
+        let mut any = false;
+        for (i, lo) in legs_out.iter_mut().enumerate() {
+            let d = &self.data.legs[i];
+            let c = Dcm::from_euler(euler[0], euler[1], euler[2]);
+            let r = sub(d.position, kin.cg);
+            let r_s = sub(r, [0.0, 0.0, self.legs[i].strut.s]);
+            // contact point: tyre bottom moved up by the tyre deflection along the runway normal
+            let r_c = add(r_s, c.to_body([0.0, 0.0, -lo.tyre_deflection]));
+            force = add(force, lo.force);
+            moment = add(moment, cross(r_c, lo.force));
+            any |= lo.wow;
+        }
+        // Each leg is debounced already; the overall flag is their OR.
+        let wow = any;
+        self.out = GearOutputs {
+            force,
+            moment,
+            wow,
+            legs: legs_out,
+        };
+        self.time += dt;
+        &self.out
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn step_leg(
+        &mut self,
+        i: usize,
+        d: &LegData,
+        inputs: &GearInputs,
+        brake_cmd: f64,
+        c: &Dcm,
+        pos: V3,
+        h: f64,
+    ) -> LegOutputs {
+        let kin = &inputs.kin;
+        let cm = self.data.common;
+        let runway = self.runway;
+        let anti_skid = self.anti_skid;
+        let leg = &mut self.legs[i];
+        let steer = match &d.steering {
+            Some(sp) => leg.steering.step(sp, inputs.steer_cmd, h),
+            None => 0.0,
+        };
+        let prev_slip = self.out.legs[i].slip;
+        if !inputs.gear_down {
+            leg.wheel.lift_off();
+            leg.wow.update(false, cm.wow_on_delay, cm.wow_off_delay, h);
+            leg.strut = StrutState::default();
+            return LegOutputs {
+                steer_angle: steer,
+                wheel_speed: leg.wheel.omega,
+                wheel_mode: Mode::Free,
+                patch_mode_x: Mode::Free,
+                patch_mode_y: Mode::Free,
+                ..Default::default()
+            };
+        }
+        let t = &d.tyre;
+        let r = sub(d.position, kin.cg);
+        let p0 = add(pos, c.to_runway(r));
+        let v0 = c.to_runway(add(kin.vel, cross(kin.rates, r)));
+        let n_t = f64::from(t.count);
+        let load = TyreLoad {
+            h0: -p0[2],
+            h0_dot: -v0[2],
+            cos_axis: c.0[2][2],
+            stiffness: n_t * t.stiffness,
+            damping: n_t * t.damping,
+        };
+        let (defl, _, fz) = leg.strut.step(&d.strut, &load, h);
+        // contact-point velocity over the runway (stroke rate neglected in the horizontal)
+        let r_s = sub(r, [0.0, 0.0, leg.strut.s]);
+        let vr = c.to_runway(add(kin.vel, cross(kin.rates, r_s)));
+        let psi_w = heading(c.to_runway([1.0, 0.0, 0.0])) + steer;
+        let ex = [psi_w.cos(), psi_w.sin(), 0.0];
+        let ey = [-psi_w.sin(), psi_w.cos(), 0.0];
+        let v_x = dot(vr, ex);
+        let v_y = dot(vr, ey);
+        let speed = (vr[0] * vr[0] + vr[1] * vr[1]).sqrt();
+        let mu_max = runway.mu_max(speed, t.pressure);
+        let re = t.rolling_radius(defl);
+        let brake_torque = match &d.brake {
+            Some(bp) => leg
+                .brake
+                .step(bp, anti_skid, brake_cmd, speed, prev_slip, mu_max, fz, re, h),
+            None => 0.0,
+        };
+        let drag = n_t * runway.displacement_drag(speed, t.width, t.pressure);
+        let po = leg.wheel.step(
+            t,
+            &PatchInput {
+                v_x,
+                v_y,
+                f_z: fz,
+                deflection: defl,
+                mu_max,
+                shape: runway.shape(),
+                mu_roll: runway.rolling_resistance(),
+                brake_torque,
+                drag: if fz > 0.0 { drag } else { 0.0 },
+            },
+            h,
+        );
+        let f_r = add(
+            add(scale(ex, po.f_x), scale(ey, po.f_y)),
+            [0.0, 0.0, -fz],
+        );
+        let wow = leg
+            .wow
+            .update(fz > cm.wow_threshold, cm.wow_on_delay, cm.wow_off_delay, h);
+        LegOutputs {
+            force: c.to_body(f_r),
+            strut_deflection: leg.strut.s,
+            strut_rate: leg.strut.v,
+            strut_force: leg.strut.force,
+            tyre_deflection: defl,
+            normal_force: fz,
+            wheel_speed: leg.wheel.omega,
+            slip: if fz > 0.0 { po.slip } else { 0.0 },
+            slip_angle: po.slip_angle,
+            brake_torque,
+            steer_angle: steer,
+            mu_max,
+            wow,
+            wheel_mode: leg.wheel.lock.mode,
+            patch_mode_x: leg.wheel.mode_x,
+            patch_mode_y: leg.wheel.mode_y,
+        }
+    }
+}

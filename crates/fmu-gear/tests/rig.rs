@@ -1,0 +1,581 @@
+//! Closed-loop verification of the gear set with a small 6-DoF flat-Earth rigid-body rig (this file
+//! only; the real airframe is another FMU). The rig and the gear exchange signals at the communication
+//! step `H` like a Jacobi co-simulation master: over [t, t+H] the rig holds the gear force computed at
+//! the previous exchange, and the gear steps with the rig's kinematics at t.
+//!
+//! Run with `cargo test -p fmu-gear --test rig -- --nocapture` to see the measured numbers.
+
+use fmu_gear::gear_set::{GearInputs, GearSet, Kinematics, LEFT, NOSE, RIGHT};
+use fmu_gear::math::{Dcm, V3, add, cross, euler_rates, scale};
+use fmu_gear::runway_condition::KT;
+use fmu_gear::{AntiSkid, GearData, RunwayCondition, Surface};
+
+/// Standard gravity (m/s²).
+const G: f64 = 9.80665;
+/// Mass of the paper's rejected take-off case (seed paper §5.2): 72.69 t.
+const MASS: f64 = 72_690.0;
+/// Inertias (kg·m²), legacy JSBSim A320 (physics.md §11), Ixz neglected.
+const INERTIA: V3 = [1.28e6, 3.78e6, 4.88e6];
+/// CG in R for the tests [E]: 1.01 m ahead of the main gear (about 25 % MAC, nose share ≈ 8 %), at the
+/// JSBSim A320 CG height (z = +1.016 m, aircraft-data.md §1).
+const CG: V3 = [-16.48, 0.0, 1.016];
+/// Idle thrust for the parking test: 2 × 1.5 kN (brief), forward along body x at the CG.
+const IDLE: f64 = 3.0e3;
+
+#[derive(Clone, Copy, Debug)]
+struct Body {
+    pos: V3,
+    vel: V3,
+    euler: V3,
+    rates: V3,
+}
+
+fn deriv(b: &Body, f: V3, m: V3) -> Body {
+    let c = Dcm::from_euler(b.euler[0], b.euler[1], b.euler[2]);
+    let acc = add(scale(f, 1.0 / MASS), scale(cross(b.rates, b.vel), -1.0));
+    let iw = [
+        INERTIA[0] * b.rates[0],
+        INERTIA[1] * b.rates[1],
+        INERTIA[2] * b.rates[2],
+    ];
+    let tq = add(m, scale(cross(b.rates, iw), -1.0));
+    Body {
+        pos: c.to_runway(b.vel),
+        vel: acc,
+        euler: euler_rates(b.euler, b.rates),
+        rates: [tq[0] / INERTIA[0], tq[1] / INERTIA[1], tq[2] / INERTIA[2]],
+    }
+}
+
+fn axpy(b: &Body, k: f64, d: &Body) -> Body {
+    Body {
+        pos: add(b.pos, scale(d.pos, k)),
+        vel: add(b.vel, scale(d.vel, k)),
+        euler: add(b.euler, scale(d.euler, k)),
+        rates: add(b.rates, scale(d.rates, k)),
+    }
+}
+
+struct Rig {
+    body: Body,
+    gear: GearSet,
+    h: f64,
+    t: f64,
+    f_gear: V3,
+    m_gear: V3,
+    thrust: f64,
+    lift: f64,
+    inputs: GearInputs,
+}
+
+impl Rig {
+    fn new(h: f64) -> Self {
+        let gear = GearSet::new(GearData::a320());
+        // mains just touching, struts extended
+        let z_main = gear.data().legs[LEFT].position[2] - CG[2];
+        Rig {
+            body: Body {
+                pos: [0.0, 0.0, -z_main],
+                vel: [0.0; 3],
+                euler: [0.0; 3],
+                rates: [0.0; 3],
+            },
+            gear,
+            h,
+            t: 0.0,
+            f_gear: [0.0; 3],
+            m_gear: [0.0; 3],
+            thrust: 0.0,
+            lift: 0.0,
+            inputs: GearInputs::default(),
+        }
+    }
+
+    fn kin(&self) -> Kinematics {
+        Kinematics {
+            pos: self.body.pos,
+            euler: self.body.euler,
+            vel: self.body.vel,
+            rates: self.body.rates,
+            cg: CG,
+        }
+    }
+
+    fn loads(&self, b: &Body) -> (V3, V3) {
+        let c = Dcm::from_euler(b.euler[0], b.euler[1], b.euler[2]);
+        let grav = c.to_body([0.0, 0.0, MASS * G - self.lift]);
+        let f = add(add(grav, [self.thrust, 0.0, 0.0]), self.f_gear);
+        (f, self.m_gear)
+    }
+
+    /// One communication step: gear steps with the kinematics at t (its output is used over the *next*
+    /// interval), the rig integrates [t, t+H] with the force from the previous exchange (RK4, 4 steps).
+    fn step(&mut self) {
+        self.inputs.kin = self.kin();
+        let out = *self.gear.step(&self.inputs, self.h);
+        let n = 4;
+        let dt = self.h / n as f64;
+        for _ in 0..n {
+            let b = self.body;
+            let (f, m) = self.loads(&b);
+            let k1 = deriv(&b, f, m);
+            let b2 = axpy(&b, dt / 2.0, &k1);
+            let k2 = deriv(&b2, f, m);
+            let b3 = axpy(&b, dt / 2.0, &k2);
+            let k3 = deriv(&b3, f, m);
+            let b4 = axpy(&b, dt, &k3);
+            let k4 = deriv(&b4, f, m);
+            let mut nb = b;
+            for (k, w) in [(k1, 1.0), (k2, 2.0), (k3, 2.0), (k4, 1.0)] {
+                nb = axpy(&nb, dt * w / 6.0, &k);
+            }
+            self.body = nb;
+        }
+        self.f_gear = out.force;
+        self.m_gear = out.moment;
+        self.t += self.h;
+    }
+
+    fn run(&mut self, seconds: f64) {
+        let n = (seconds / self.h).round() as usize;
+        for _ in 0..n {
+            self.step();
+        }
+    }
+
+    /// Total gear force resolved in the runway frame.
+    fn gear_force_runway(&self) -> V3 {
+        let b = &self.body;
+        Dcm::from_euler(b.euler[0], b.euler[1], b.euler[2]).to_runway(self.gear.outputs().force)
+    }
+
+    /// Runway-frame x of a leg's contact point relative to the CG.
+    fn contact_dx(&self, i: usize) -> f64 {
+        let b = &self.body;
+        let c = Dcm::from_euler(b.euler[0], b.euler[1], b.euler[2]);
+        let d = &self.gear.data().legs[i];
+        let s = self.gear.outputs().legs[i].strut_deflection;
+        let r = [d.position[0] - CG[0], d.position[1] - CG[1], d.position[2] - CG[2] - s];
+        c.to_runway(r)[0]
+    }
+
+    fn speed(&self) -> f64 {
+        (self.body.vel[0].powi(2) + self.body.vel[1].powi(2)).sqrt()
+    }
+
+    fn settled(h: f64) -> Self {
+        let mut rig = Rig::new(h);
+        rig.run(20.0);
+        rig
+    }
+}
+
+struct Static {
+    fz_error: f64,
+    nose_share: f64,
+    nose_share_statics: f64,
+    pitch: f64,
+    strokes: [f64; 3],
+}
+
+fn static_settle(h: f64) -> Static {
+    let rig = Rig::settled(h);
+    let f = rig.gear_force_runway();
+    let w = MASS * G;
+    let o = rig.gear.outputs();
+    let dn = rig.contact_dx(NOSE);
+    let dm = 0.5 * (rig.contact_dx(LEFT) + rig.contact_dx(RIGHT));
+    Static {
+        fz_error: (-f[2] - w) / w,
+        nose_share: o.legs[NOSE].normal_force / (-f[2]),
+        nose_share_statics: dm / (dm - dn),
+        pitch: rig.body.euler[1],
+        strokes: [
+            o.legs[0].strut_deflection,
+            o.legs[1].strut_deflection,
+            o.legs[2].strut_deflection,
+        ],
+    }
+}
+
+#[test]
+fn static_settle_weight_and_nose_share() {
+    let s = static_settle(0.01);
+    let d = GearData::a320();
+    let xn = d.legs[NOSE].position[0];
+    let xm = d.legs[LEFT].position[0];
+    let design = (CG[0] - xm) / (xn - xm);
+    println!(
+        "static settle 72.69 t, H=10 ms: sum Fz error {:.4} %, nose share {:.3} % (statics at settled attitude {:.3} %, level geometry {:.3} %), pitch {:.3} deg, strokes nose/left/right {:.3}/{:.3}/{:.3} m",
+        s.fz_error * 100.0,
+        s.nose_share * 100.0,
+        s.nose_share_statics * 100.0,
+        design * 100.0,
+        s.pitch.to_degrees(),
+        s.strokes[0],
+        s.strokes[1],
+        s.strokes[2]
+    );
+    assert!(s.fz_error.abs() < 1e-3, "sum of vertical forces off by {}", s.fz_error);
+    assert!((s.nose_share - s.nose_share_statics).abs() < 0.002);
+    assert!((s.nose_share - design).abs() < 0.01);
+    assert!((s.strokes[1] - s.strokes[2]).abs() < 1e-6);
+    assert!(s.strokes.iter().all(|&x| x > 0.05 && x < 0.45));
+}
+
+fn parked_creep(h: f64, thrust: f64) -> (f64, f64) {
+    let mut rig = Rig::new(h);
+    rig.inputs.brake_left = 1.0;
+    rig.inputs.brake_right = 1.0;
+    rig.run(20.0);
+    rig.thrust = thrust;
+    rig.run(5.0);
+    let x0 = rig.body.pos[0];
+    rig.run(60.0);
+    let creep = (rig.body.pos[0] - x0).abs();
+    (creep, x0)
+}
+
+#[test]
+fn parked_with_brakes_and_idle_thrust_does_not_creep() {
+    for h in [0.005, 0.01, 0.02] {
+        let (creep, offset) = parked_creep(h, IDLE);
+        println!(
+            "parked, brakes on, thrust {:.1} kN, H={} ms: creep {:.2e} mm/min (static tyre wind-up {:.2} mm)",
+            IDLE / 1e3,
+            h * 1e3,
+            creep * 1e3,
+            offset * 1e3
+        );
+        assert!(creep < 1e-3, "creep {creep} m/min");
+    }
+    // margin: 2 x 10 kN still held (brake torque and friction limits far away)
+    let (creep, _) = parked_creep(0.01, 20e3);
+    println!("parked, brakes on, thrust 20 kN: creep {:.2e} mm/min", creep * 1e3);
+    assert!(creep < 1e-3);
+}
+
+#[test]
+fn ground_roll_matches_point_mass() {
+    let mut rig = Rig::settled(0.01);
+    let thrust = 200e3;
+    let x0 = rig.body.pos[0];
+    rig.thrust = thrust;
+    let t_run = 25.0;
+    rig.run(t_run);
+    let dist = rig.body.pos[0] - x0;
+    let mu_r = RunwayCondition::dry().rolling_resistance();
+    let a = thrust / MASS - mu_r * G;
+    let pm = 0.5 * a * t_run * t_run;
+    let err = (dist - pm) / pm;
+    println!(
+        "ground roll 25 s, T = 200 kN, dry: {:.1} m vs point mass {:.1} m ({:+.2} %), speed {:.1} m/s",
+        dist,
+        pm,
+        err * 100.0,
+        rig.speed()
+    );
+    assert!(err.abs() < 0.02);
+}
+
+struct Stop {
+    distance: f64,
+    time: f64,
+    mean_decel: f64,
+    peak_utilisation: f64,
+    mu_at_start: f64,
+}
+
+fn max_braking(h: f64, runway: RunwayCondition, anti_skid: AntiSkid) -> Stop {
+    let mut rig = Rig::new(h);
+    rig.gear.runway = runway;
+    rig.gear.anti_skid = anti_skid;
+    rig.run(20.0);
+    let v0 = 100.0 * KT;
+    rig.body.vel[0] = v0;
+    let kin = rig.kin();
+    rig.gear.spin_wheels_to(&kin);
+    rig.inputs.brake_left = 1.0;
+    rig.inputs.brake_right = 1.0;
+    let x0 = rig.body.pos[0];
+    let t0 = rig.t;
+    let mut peak_util: f64 = 0.0;
+    let p = rig.gear.data().legs[LEFT].tyre.pressure;
+    let mu_at_start = runway.mu_max(v0, p);
+    while rig.body.vel[0] > 0.5 && rig.t - t0 < 300.0 {
+        rig.step();
+        for lo in &rig.gear.outputs().legs {
+            if lo.normal_force > 1e3 {
+                let fh = (lo.force[0].powi(2) + lo.force[1].powi(2)).sqrt();
+                peak_util = peak_util.max(fh / (lo.mu_max * lo.normal_force));
+            }
+        }
+    }
+    let distance = rig.body.pos[0] - x0;
+    Stop {
+        distance,
+        time: rig.t - t0,
+        mean_decel: (v0 * v0 - rig.body.vel[0].powi(2)) / (2.0 * distance),
+        peak_utilisation: peak_util,
+        mu_at_start,
+    }
+}
+
+#[test]
+fn max_braking_ordered_by_runway_condition() {
+    let cases = [
+        ("dry", RunwayCondition::dry()),
+        ("wet", RunwayCondition::new(Surface::Wet, 0.0)),
+        ("snow", RunwayCondition::new(Surface::Snow, 0.0)),
+        ("ice", RunwayCondition::new(Surface::Ice, 0.0)),
+    ];
+    let mut prev = f64::INFINITY;
+    for (name, rc) in cases {
+        let s = max_braking(0.01, rc, AntiSkid::FullyModulating);
+        println!(
+            "max braking from 100 kt, {name:>4}, fully modulating: {:.0} m in {:.1} s, mean decel {:.2} m/s² ({:.3} g), mu_max(100 kt) {:.3}, peak |F|/(mu_max Fz) {:.3}",
+            s.distance,
+            s.time,
+            s.mean_decel,
+            s.mean_decel / G,
+            s.mu_at_start,
+            s.peak_utilisation
+        );
+        assert!(s.mean_decel < prev, "{name} not below the previous condition");
+        assert!(s.peak_utilisation <= 1.0 + 1e-9, "friction limit exceeded");
+        let mu_ceiling = rc.mu_max(0.0, 1.4e6) + rc.rolling_resistance();
+        assert!(s.mean_decel <= mu_ceiling * G, "{name}: {} > {}", s.mean_decel, mu_ceiling * G);
+        prev = s.mean_decel;
+    }
+    // anti-skid variants on wet: efficiency ordering, slip controller between on-off and fully modulating
+    let wet = RunwayCondition::new(Surface::Wet, 0.0);
+    let mut line = String::from("wet, anti-skid:");
+    let mut decels = Vec::new();
+    for a in [
+        AntiSkid::OnOff,
+        AntiSkid::QuasiModulating,
+        AntiSkid::FullyModulating,
+        AntiSkid::SlipController,
+        AntiSkid::None,
+    ] {
+        let s = max_braking(0.01, wet, a);
+        line += &format!(" {a:?} {:.2} m/s² ({:.0} m);", s.mean_decel, s.distance);
+        assert!(s.peak_utilisation <= 1.0 + 1e-9);
+        decels.push(s.mean_decel);
+    }
+    println!("{line}");
+    assert!(decels[0] < decels[1] && decels[1] < decels[2]);
+    assert!(decels[3] > decels[0]);
+    // RCAM code 3 (medium) sits between wet and snow-like poor codes
+    let r3 = max_braking(0.01, RunwayCondition::from_rcam(3), AntiSkid::FullyModulating);
+    let r1 = max_braking(0.01, RunwayCondition::from_rcam(1), AntiSkid::FullyModulating);
+    println!(
+        "RCAM 3: {:.2} m/s², RCAM 1: {:.2} m/s²",
+        r3.mean_decel, r1.mean_decel
+    );
+    assert!(r3.mean_decel > r1.mean_decel);
+    // flooded 12.7 mm: displacement drag adds retardation at high speed but friction is lower
+    let fl = max_braking(0.01, RunwayCondition::new(Surface::Flooded, 0.0127), AntiSkid::FullyModulating);
+    println!("flooded 12.7 mm: {:.2} m/s² ({:.0} m)", fl.mean_decel, fl.distance);
+}
+
+struct Drop {
+    peak_strut: [f64; 3],
+    max_stroke: [f64; 3],
+    main_lift_off: bool,
+    peak_nz: f64,
+}
+
+/// CS 25.473-style level landing: 3 m/s sink, 69 m/s forward (WRAP touchdown, aircraft-data.md §3),
+/// pitch 4° nose up so the mains touch first, lift = weight until touchdown, then the lift decays to
+/// zero over 1 s (ground spoilers) [E].
+fn drop_test(h: f64, sink: f64) -> Drop {
+    let mut rig = Rig::new(h);
+    let theta = 4f64.to_radians();
+    let u = 69.0;
+    rig.body.euler = [0.0, theta, 0.0];
+    // body velocity giving 69 m/s horizontal and `sink` m/s down in the runway frame
+    let c = Dcm::from_euler(0.0, theta, 0.0);
+    rig.body.vel = c.to_body([u, 0.0, sink]);
+    let d = rig.gear.data().legs[LEFT];
+    let r = [d.position[0] - CG[0], 0.0, d.position[2] - CG[2]];
+    let zc = c.to_runway(r)[2];
+    rig.body.pos = [0.0, 0.0, -zc - 0.05];
+    rig.lift = MASS * G;
+    let mut touch: Option<f64> = None;
+    let mut peak = [0.0f64; 3];
+    let mut max_s = [0.0f64; 3];
+    let mut lift_off = false;
+    let mut peak_nz: f64 = 0.0;
+    let t_end = 4.0;
+    while rig.t < t_end {
+        rig.step();
+        let o = *rig.gear.outputs();
+        let mains = o.legs[LEFT].normal_force > 0.0 && o.legs[RIGHT].normal_force > 0.0;
+        if touch.is_none() && mains {
+            touch = Some(rig.t);
+        }
+        if let Some(t0) = touch {
+            rig.lift = MASS * G * (1.0 - (rig.t - t0)).clamp(0.0, 1.0);
+            if !mains {
+                lift_off = true;
+            }
+        }
+        for i in 0..3 {
+            peak[i] = peak[i].max(o.legs[i].strut_force);
+            max_s[i] = max_s[i].max(o.legs[i].strut_deflection);
+        }
+        peak_nz = peak_nz.max(-o.force[2] / (MASS * G));
+    }
+    Drop {
+        peak_strut: peak,
+        max_stroke: max_s,
+        main_lift_off: lift_off,
+        peak_nz,
+    }
+}
+
+#[test]
+fn three_metre_per_second_drop_without_bounce() {
+    let d = drop_test(0.01, 3.0);
+    let stroke = GearData::a320().legs[LEFT].strut.stroke;
+    println!(
+        "drop 3.0 m/s, H=10 ms: peak strut load nose/left/right {:.0}/{:.0}/{:.0} kN, max stroke {:.3}/{:.3}/{:.3} m (of {:.2}), peak gear load factor {:.2} g, mains lifted off: {}",
+        d.peak_strut[0] / 1e3,
+        d.peak_strut[1] / 1e3,
+        d.peak_strut[2] / 1e3,
+        d.max_stroke[0],
+        d.max_stroke[1],
+        d.max_stroke[2],
+        stroke,
+        d.peak_nz,
+        d.main_lift_off
+    );
+    assert!(!d.main_lift_off, "main gear bounced");
+    assert!(d.max_stroke[1] < stroke, "main strut bottomed");
+    assert!((d.peak_strut[1] - d.peak_strut[2]).abs() < 1e-6 * d.peak_strut[1]);
+}
+
+#[test]
+fn steering_step_gives_kinematic_turn_radius() {
+    let mut rig = Rig::settled(0.01);
+    let v_taxi = 5.0;
+    rig.body.vel[0] = v_taxi;
+    let kin = rig.kin();
+    rig.gear.spin_wheels_to(&kin);
+    let angle = 20f64.to_radians();
+    rig.inputs.steer_cmd = angle;
+    let mu_r = RunwayCondition::dry().rolling_resistance();
+    let n = (40.0 / rig.h) as usize;
+    for _ in 0..n {
+        // speed hold: rolling resistance plus a proportional term
+        rig.thrust = mu_r * MASS * G + 50e3 * (v_taxi - rig.speed());
+        rig.step();
+    }
+    let d = rig.gear.data();
+    let wheelbase = d.legs[NOSE].position[0] - d.legs[LEFT].position[0];
+    let expected = wheelbase / angle.tan();
+    // speed of the main-gear midpoint over the yaw rate
+    let xm = d.legs[LEFT].position[0] - CG[0];
+    let b = rig.body;
+    let v_mid = add(b.vel, cross(b.rates, [xm, 0.0, 0.0]));
+    let radius = (v_mid[0].powi(2) + v_mid[1].powi(2)).sqrt() / b.rates[2].abs();
+    let err = (radius - expected) / expected;
+    println!(
+        "steering step 20 deg at {v_taxi} m/s: turn radius {:.2} m vs wheelbase/tan = {:.2} m ({:+.2} %), yaw rate {:.4} rad/s, nose slip angle {:.2} deg",
+        radius,
+        expected,
+        err * 100.0,
+        b.rates[2],
+        rig.gear.outputs().legs[NOSE].slip_angle.to_degrees()
+    );
+    assert!(b.rates[2] > 0.0, "positive steering must turn right");
+    assert!(err.abs() < 0.05);
+}
+
+#[test]
+fn step_size_study() {
+    println!("step-size study (H in ms): static Fz error %, nose share %, drop peak main strut kN, max main stroke m, dry stop m, ice stop m, parked creep mm/min");
+    let mut rows = Vec::new();
+    for h in [0.005, 0.01, 0.02] {
+        let s = static_settle(h);
+        let d = drop_test(h, 3.0);
+        let dry = max_braking(h, RunwayCondition::dry(), AntiSkid::FullyModulating);
+        let ice = max_braking(h, RunwayCondition::new(Surface::Ice, 0.0), AntiSkid::FullyModulating);
+        let (creep, _) = parked_creep(h, IDLE);
+        println!(
+            "H = {:>2.0} ms: {:+.4} | {:.3} | {:.1} | {:.4} | {:.1} | {:.1} | {:.1e} | lift-off {}",
+            h * 1e3,
+            s.fz_error * 100.0,
+            s.nose_share * 100.0,
+            d.peak_strut[LEFT] / 1e3,
+            d.max_stroke[LEFT],
+            dry.distance,
+            ice.distance,
+            creep * 1e3,
+            d.main_lift_off
+        );
+        assert!(s.fz_error.abs() < 1e-3);
+        assert!(!d.main_lift_off);
+        assert!(creep < 1e-3);
+        rows.push((d.peak_strut[LEFT], dry.distance, ice.distance));
+    }
+    let (p5, d5, i5) = rows[0];
+    for &(p, d, i) in &rows[1..] {
+        assert!((p - p5).abs() / p5 < 0.05, "peak strut load depends on H");
+        assert!((d - d5).abs() / d5 < 0.02, "dry stop depends on H");
+        assert!((i - i5).abs() / i5 < 0.02, "ice stop depends on H");
+    }
+}
+
+#[test]
+fn snapshot_restores_bit_exact() {
+    use snapshot::{Reader, Snapshot};
+    let mut rig = Rig::settled(0.01);
+    rig.body.vel[0] = 30.0;
+    rig.inputs.brake_left = 0.7;
+    rig.inputs.steer_cmd = 0.1;
+    rig.run(1.0);
+    let mut bytes = Vec::new();
+    rig.gear.save(&mut bytes);
+    let inputs = GearInputs {
+        kin: rig.kin(),
+        ..rig.inputs
+    };
+    let mut a = rig.gear.clone();
+    let mut b = GearSet::new(GearData::a320());
+    b.load(&mut Reader::new(&bytes)).unwrap();
+    for _ in 0..50 {
+        let oa = *a.step(&inputs, 0.01);
+        let ob = *b.step(&inputs, 0.01);
+        assert_eq!(format!("{oa:?}"), format!("{ob:?}"));
+    }
+}
+
+#[test]
+fn linear_strut_variant_settles() {
+    // JSBSim A320 strut (physics.md §5.1 [V]): mains k 2.19e6 N/m, c 1.75e5 N·s/m; nose 1.46e6 / 7.3e4.
+    let text = fmu_gear::data::A320_GEAR_TOML
+        .replacen(
+            "model = \"oleo\"",
+            "model = \"linear\"\nspring = 1.46e6\ndamping_compression = 7.3e4\ndamping_rebound = 7.3e4",
+            1,
+        );
+    let text = text.replacen(
+        "[left.strut]\nmodel = \"oleo\"",
+        "[left.strut]\nmodel = \"linear\"\nspring = 2.19e6\ndamping_compression = 1.75e5\ndamping_rebound = 1.75e5",
+        1,
+    );
+    let data = GearData::from_toml_str(&text, "linear.toml").unwrap();
+    let mut rig = Rig::new(0.02);
+    rig.gear = GearSet::new(data);
+    rig.run(20.0);
+    let f = rig.gear_force_runway();
+    let err = (-f[2] - MASS * G) / (MASS * G);
+    println!(
+        "linear strut (left only), H=20 ms: Fz error {:.4} %, left stroke {:.3} m",
+        err * 100.0,
+        rig.gear.outputs().legs[LEFT].strut_deflection
+    );
+    assert!(err.abs() < 1e-3);
+}

@@ -1,0 +1,340 @@
+#!/usr/bin/env python3
+"""Generate aero.toml of the default A320-class aircraft (run: python3 make_aero.py > aero.toml).
+
+Our own build-up from public numbers (aircraft-data.md, physics.md §11); nothing copied
+from other projects' files. Sources of each number are in the comments below and in the
+generated file.
+"""
+import math
+
+D = math.pi / 180.0
+ALPHA_DEG = [-10, -6, -3, 0, 2, 4, 6, 8, 10, 11, 12, 13, 14, 15, 16, 17, 18, 20, 25, 30]
+MACH = [0.0, 0.2, 0.4, 0.6, 0.7, 0.75, 0.78, 0.8, 0.82, 0.85, 0.9]
+
+CL0 = 0.20          # CL at alpha = 0, clean (Stevens & Lewis medium transport CL0 0.20)
+CLA_LOW = 6.42      # /rad, CeRAS CSR-01 CLalpha (low speed)
+CLMAX_CLEAN = 1.58  # CeRAS CSR-01 clean CLmax
+AR, SWEEP_HALF = 9.48, 22.5 * D   # CeRAS AR; mid-chord sweep from c/4 sweep 24.54 deg [E]
+CD0 = 0.018         # OpenAP a320 clean CD0
+K_IND = 0.039       # OpenAP a320 induced factor k (e = 0.80)
+DELTA_NL = 0.20     # CL below CLmax where the lift curve starts to round off [E]
+
+
+def helmbold(m):
+    """DATCOM/Helmbold lift-curve slope of the wing (rad^-1), eta = 0.95 [K]."""
+    b2 = 1.0 - min(m, 0.95) ** 2
+    return 2 * math.pi * AR / (2 + math.sqrt(4 + AR**2 * b2 / 0.95**2 * (1 + math.tan(SWEEP_HALF) ** 2 / b2)))
+
+
+def cla(m):
+    # CeRAS low-speed slope, scaled with Mach by the Helmbold compressibility ratio [E].
+    return CLA_LOW * helmbold(max(m, 0.2)) / helmbold(0.2)
+
+
+def clmax_clean(m):
+    # 1.58 at low speed (CeRAS); falls to buffet-limited values at cruise Mach [E].
+    return interp(m, [0.0, 0.25, 0.4, 0.6, 0.7, 0.78, 0.82, 0.9], [1.58, 1.58, 1.45, 1.25, 1.12, 1.00, 0.93, 0.82])
+
+
+def interp(x, xs, ys):
+    if x <= xs[0]:
+        return ys[0]
+    for i in range(1, len(xs)):
+        if x <= xs[i]:
+            f = (x - xs[i - 1]) / (xs[i] - xs[i - 1])
+            return ys[i - 1] + f * (ys[i] - ys[i - 1])
+    return ys[-1]
+
+
+def cl_curve(a, cl0, slope, clmax):
+    """Linear, then a parabola with continuous slope up to CLmax, then the stall break."""
+    a1 = (clmax - DELTA_NL - cl0) / slope
+    am = a1 + 2 * DELTA_NL / slope
+    if a <= a1:
+        return cl0 + slope * a, am
+    if a <= am:
+        return clmax - slope / (4 * DELTA_NL) * (am - a) ** 2, am
+    # Post-stall: lose 0.25 over 3 deg, then fall slowly towards a flat-plate-like 0.9 CLmax/1.58.
+    x = a - am
+    if x <= 3 * D:
+        return clmax - 0.25 * x / (3 * D), am
+    return max(clmax - 0.25 - 0.6 * (x - 3 * D), 0.55 * clmax), am
+
+
+def cd_wave(m, cl):
+    # Korn equation with kappa_A 0.935 (supercritical), t/c 0.11, sweep 25 deg; Lock's 4th power [K].
+    c = math.cos(25 * D)
+    mdd = 0.935 / c - 0.11 / c**2 - abs(cl) / (10 * c**3)
+    mcr = mdd - (0.1 / 80) ** (1 / 3)
+    return 20 * (m - mcr) ** 4 if m > mcr else 0.0
+
+
+# High-lift configurations on the flap axis (rad). dCLmax and dCD0 at 10 deg (take-off) and
+# 30 deg (landing) are CeRAS CSR-01 (0.51/0.0143 and 1.22/0.033); 15 and 20 deg interpolated [E].
+# dCL0 (at fixed alpha) is smaller than dCLmax because the slats mainly delay the stall [E].
+FLAPS = [(0, 0.0, 0.0, 0.0, 0.0), (10, 0.51, 0.35, 0.0143, -0.05), (15, 0.75, 0.52, 0.020, -0.09),
+         (20, 0.95, 0.70, 0.026, -0.13), (30, 1.22, 0.95, 0.033, -0.20)]
+K_FLAP = 0.042      # induced factor with flaps, CeRAS low-speed 0.0394 rounded up for flap tip vortices [E]
+
+
+def fmt(v):
+    return "[" + ", ".join(f"{x:.6g}" for x in v) + "]"
+
+
+def grid(rows):
+    return "[\n" + ",\n".join("    " + fmt(r) for r in rows) + ",\n]"
+
+
+alphas = [a * D for a in ALPHA_DEG]
+cl_clean = [[cl_curve(a, CL0, cla(m), clmax_clean(m))[0] for m in MACH] for a in alphas]
+am_clean = {m: cl_curve(0, CL0, cla(m), clmax_clean(m))[1] for m in MACH}
+cd_clean = []
+cm_clean = []
+for i, a in enumerate(alphas):
+    row, rowm = [], []
+    for j, m in enumerate(MACH):
+        cl = cl_clean[i][j]
+        sep = 2.0 * max(0.0, a - am_clean[m]) ** 2          # separated-flow drag past stall [E]
+        row.append(CD0 + K_IND * cl * cl + cd_wave(m, cl) + sep)
+        # Cm about 25 % MAC: Cm0 0.05 (S&L), neutral point 15 % MAC behind (Cm_alpha = -0.15 CL_alpha) [E];
+        # nose-down break past the stall [E].
+        rowm.append(0.05 - 0.15 * (cl - CL0) - 0.3 * max(0.0, a - am_clean[m]))
+    cd_clean.append(row)
+    cm_clean.append(rowm)
+
+flap_rad = [f[0] * D for f in FLAPS]
+dcl_flap, dcd_flap = [], []
+for a in alphas:
+    base_cl, _ = cl_curve(a, CL0, CLA_LOW, CLMAX_CLEAN)
+    am0 = cl_curve(0, CL0, CLA_LOW, CLMAX_CLEAN)[1]
+    r1, r2 = [], []
+    for (_, dclmax, dcl0, dcd0, _) in FLAPS:
+        cl, am = cl_curve(a, CL0 + dcl0, CLA_LOW, CLMAX_CLEAN + dclmax)
+        r1.append(cl - base_cl)
+        cd = CD0 + dcd0 + (K_FLAP if dcd0 > 0 else K_IND) * cl * cl + 2.0 * max(0.0, a - am) ** 2
+        cd_base = CD0 + K_IND * base_cl**2 + 2.0 * max(0.0, a - am0) ** 2
+        r2.append(cd - cd_base)
+    dcl_flap.append(r1)
+    dcd_flap.append(r2)
+
+print(f"""# Default A320-class aircraft: aerodynamic build-up (generated by make_aero.py; edit that).
+# Our own numbers, built from public data (see ../../../crates/fmu-airframe/README.md):
+#   CeRAS CSR-01: CLalpha 6.42/rad, CLmax clean 1.58 / landing 2.80, take-off dCL 0.51 dCD 0.0143,
+#                 landing dCL 1.22 dCD 0.033 (aircraft-data.md §5);
+#   OpenAP a320: CD0 0.018, k 0.039, gear dCD0 0.017 (aircraft-data.md §3);
+#   Mach: Helmbold/DATCOM lift slope ratio, Korn wave drag (kappa 0.935, t/c 0.11, sweep 25 deg) [E];
+#   derivatives: NASA CR-2144 B747, Stevens & Lewis transport, JSBSim/FlightGear A320 magnitudes
+#   (aircraft-data.md §1, §5), chosen values in each term's comment.
+# Units: rad for every angle input; coefficients non-dimensional; Cl, Cm, Cn about moment_point.
+
+[ground_effect]
+model = "phillips_hunsaker"   # physics.md §4.3, small-angle forms
+aspect_ratio = 9.48           # CeRAS CSR-01
+taper_ratio = 0.24            # physics.md §11
+induced_k = {K_IND}           # OpenAP k: the part of CD that ground effect reduces
+
+# ------------------------------------------------------------------ lift
+[[CL]]
+name = "clean"                # CL(alpha, mach), clean wing-body, stall CLmax 1.58 at low Mach
+inputs = ["alpha", "mach"]
+breakpoints = [
+    {fmt(alphas)},
+    {fmt(MACH)},
+]
+values = {grid(cl_clean)}
+
+[[CL]]
+name = "flap"                 # high-lift increment over clean at M 0.2 (flap axis = configuration)
+inputs = ["alpha", "flap"]
+breakpoints = [
+    {fmt(alphas)},
+    {fmt(flap_rad)},
+]
+values = {grid(dcl_flap)}
+
+[[CL]]
+name = "elevator"             # CL_de = Cm_de * cbar / l_t = 1.5 * 4.19 / 17 (B747 0.36) [E]
+value = 0.37
+multiply = ["elevator"]
+
+[[CL]]
+name = "stabilizer"           # CL_ih = 3.0 * 4.19 / 17 [E]
+value = 0.74
+multiply = ["stabilizer"]
+
+[[CL]]
+name = "q"                    # CL_q (B747 5.65, CR-2144) [E]
+value = 5.0
+multiply = ["q_hat"]
+
+[[CL]]
+name = "alpha_dot"            # CL_alphadot (FlightGear A320 0.64, B747 6.7) [E]
+value = 2.0
+multiply = ["alpha_dot_hat"]
+
+[[CL]]
+name = "spoiler"              # lift dump by the spoilers (up to -0.45 at 50 deg) [E]
+inputs = ["spoiler"]
+breakpoints = [[0.0, 0.1745, 0.349, 0.5236, 0.8727]]
+values = [0.0, -0.07, -0.15, -0.25, -0.45]
+
+# ------------------------------------------------------------------ drag
+[[CD]]
+name = "clean"                # CD0 + k CL^2 + wave drag + separation past the stall
+inputs = ["alpha", "mach"]
+breakpoints = [
+    {fmt(alphas)},
+    {fmt(MACH)},
+]
+values = {grid(cd_clean)}
+
+[[CD]]
+name = "flap"                 # high-lift increment incl. induced drag of the extra lift, k = {K_FLAP}
+inputs = ["alpha", "flap"]
+breakpoints = [
+    {fmt(alphas)},
+    {fmt(flap_rad)},
+]
+values = {grid(dcd_flap)}
+
+[[CD]]
+name = "gear"                 # OpenAP a320 landing-gear dCD0 0.017
+value = 0.017
+multiply = ["gear"]
+
+[[CD]]
+name = "spoiler"              # speed brake / ground spoiler drag (FlightGear 0.026/rad order) [E]
+inputs = ["spoiler"]
+breakpoints = [[0.0, 0.1745, 0.349, 0.5236, 0.8727]]
+values = [0.0, 0.006, 0.015, 0.027, 0.055]
+
+[[CD]]
+name = "elevator"             # trim drag 0.1 de^2 [E]
+inputs = ["elevator"]
+breakpoints = [[-0.52, -0.26, 0.0, 0.26, 0.52]]
+values = [0.027, 0.0068, 0.0, 0.0068, 0.027]
+
+[[CD]]
+name = "beta"                 # sideslip drag (JSBSim A320 CDbeta 0.2 per rad, applied as 0.2 |beta|) [E]
+value = 0.2
+multiply = ["abs_beta"]
+
+# ------------------------------------------------------------------ side force
+[[CY]]
+name = "beta"                 # CY_beta (B747 -1.08, FlightGear A320 -0.646) [E]
+value = -0.9
+multiply = ["beta"]
+
+[[CY]]
+name = "rudder"               # CY_dr (B747 0.179) [E]
+value = 0.20
+multiply = ["rudder"]
+
+[[CY]]
+name = "r"                    # CY_r [E]
+value = 0.25
+multiply = ["r_hat"]
+
+# ------------------------------------------------------------------ rolling moment
+[[Cl]]
+name = "beta"                 # Cl_beta dihedral effect (B747 -0.281 in approach; FlightGear ~-0.1) [E]
+value = -0.12
+multiply = ["beta"]
+
+[[Cl]]
+name = "p"                    # Cl_p (B747 -0.502, FlightGear A320 -0.53) [E]
+value = -0.45
+multiply = ["p_hat"]
+
+[[Cl]]
+name = "r"                    # Cl_r (B747 0.195, FlightGear 0.1) [E]
+value = 0.15
+multiply = ["r_hat"]
+
+[[Cl]]
+name = "aileron_left"         # left aileron TE down rolls right; 0.055/rad per side (FlightGear 0.043) [E]
+value = 0.055
+multiply = ["aileron_left"]
+
+[[Cl]]
+name = "aileron_right"        # right aileron TE down rolls left
+value = -0.055
+multiply = ["aileron_right"]
+
+[[Cl]]
+name = "rudder"               # Cl_dr: fin side force above the CG (JSBSim A320 0.005) [E]
+value = 0.01
+multiply = ["rudder"]
+
+# ------------------------------------------------------------------ pitching moment
+[[Cm]]
+name = "clean"                # Cm0 0.05 (S&L), Cm_alpha = -0.15 CL_alpha about 25 % MAC, stall break
+inputs = ["alpha", "mach"]
+breakpoints = [
+    {fmt(alphas)},
+    {fmt(MACH)},
+]
+values = {grid(cm_clean)}
+
+[[Cm]]
+name = "flap"                 # nose-down flap increment (S&L landing Cm0 -0.20 vs clean 0.05) [E]
+inputs = ["flap"]
+breakpoints = [{fmt(flap_rad)}]
+values = {fmt([f[4] for f in FLAPS])}
+
+[[Cm]]
+name = "elevator"             # Cm_de (JSBSim A320 -1.5, B747 -1.40) per rad
+value = -1.5
+multiply = ["elevator"]
+
+[[Cm]]
+name = "stabilizer"           # Cm_ih (FlightGear A320 -2.37; tail volume 1.06 x CLalpha_t 3.2 x eta 0.9) [E]
+value = -3.0
+multiply = ["stabilizer"]
+
+[[Cm]]
+name = "q"                    # Cm_q (B747 -21.4, S&L -16, FlightGear -28.9) [E]
+value = -20.0
+multiply = ["q_hat"]
+
+[[Cm]]
+name = "alpha_dot"            # Cm_alphadot (S&L -6, B747 -3.3) [E]
+value = -6.0
+multiply = ["alpha_dot_hat"]
+
+[[Cm]]
+name = "gear"                 # gear drag below the CG pitches nose down [E]
+value = -0.01
+multiply = ["gear"]
+
+# ------------------------------------------------------------------ yawing moment
+[[Cn]]
+name = "beta"                 # Cn_beta (B747 0.184, FlightGear ~0.115) [E]
+value = 0.12
+multiply = ["beta"]
+
+[[Cn]]
+name = "p"                    # Cn_p (B747 -0.222 at high CL) [E]
+value = -0.04
+multiply = ["p_hat"]
+
+[[Cn]]
+name = "r"                    # Cn_r (FlightGear A320 -0.25, B747 -0.36) [E]
+value = -0.25
+multiply = ["r_hat"]
+
+[[Cn]]
+name = "rudder"               # Cn_dr, TE left gives nose left (B747 -0.113) [E]
+value = -0.10
+multiply = ["rudder"]
+
+[[Cn]]
+name = "aileron_left"         # adverse yaw of the left aileron going down [E]
+value = -0.005
+multiply = ["aileron_left"]
+
+[[Cn]]
+name = "aileron_right"
+value = 0.005
+multiply = ["aileron_right"]
+""")

@@ -1,0 +1,90 @@
+"""Shared fixtures: the packaged FMUs under target/fmu and a logging FMU2Slave factory."""
+import os
+import pathlib
+import shutil
+import tempfile
+
+import pytest
+from ctypes import byref
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE, calloc, free
+from fmpy.logging import addLoggerProxy
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU_DIR = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
+
+ALL_FMUS = sorted(p.stem for p in FMU_DIR.glob("*.fmu"))
+
+
+class Logged:
+    """FMU2Slave with a logger that records every message (formatted by fmpy's native proxy)."""
+
+    def __init__(self, name, instance_name="inst", unzip=None):
+        self.path = FMU_DIR / f"{name}.fmu"
+        self.md = read_model_description(str(self.path))
+        self.unzip = unzip or extract(str(self.path))
+        self.own_unzip = unzip is None
+        self.messages = []
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
+        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        addLoggerProxy(byref(self.callbacks))
+        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzip,
+                             modelIdentifier=self.md.coSimulation.modelIdentifier,
+                             instanceName=instance_name)
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.var = {v.name: v for v in self.md.modelVariables}
+
+    def _log(self, env, name, status, category, message):
+        self.messages.append((status, category.decode() if category else "", message.decode(errors="replace") if message else ""))
+
+    def instantiate(self, logging_on=True):
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
+        return self
+
+    def init(self, start=0.0, stop=None, params=None):
+        self.fmu.setupExperiment(startTime=start, stopTime=stop)
+        self.fmu.enterInitializationMode()
+        for k, v in (params or {}).items():
+            self.set(k, v)
+        self.fmu.exitInitializationMode()
+        return self
+
+    def set(self, name, value):
+        v = self.var[name]
+        if v.type == "Real":
+            self.fmu.setReal([v.valueReference], [float(value)])
+        elif v.type in ("Integer", "Enumeration"):
+            self.fmu.setInteger([v.valueReference], [int(value)])
+        elif v.type == "Boolean":
+            self.fmu.setBoolean([v.valueReference], [bool(value)])
+        else:
+            self.fmu.setString([v.valueReference], [value])
+
+    def real(self, name):
+        return self.fmu.getReal([self.vr[name]])[0]
+
+    def close(self):
+        try:
+            self.fmu.freeInstance()
+        finally:
+            if self.own_unzip:
+                shutil.rmtree(self.unzip, ignore_errors=True)
+
+
+@pytest.fixture
+def logged():
+    made = []
+
+    def factory(name, **kw):
+        x = Logged(name, **kw)
+        made.append(x)
+        return x
+
+    yield factory
+    for x in made:
+        try:
+            x.close()
+        except Exception:
+            pass
