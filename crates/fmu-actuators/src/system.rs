@@ -10,6 +10,14 @@
 //! exactly per sub-step (see [`crate::motor`]), the current loop (≈ 1 kHz) is
 //! resolved with ω_c·h ≈ 0.16, the mechanical modes (≤ 850 rad/s) with
 //! ω·h ≤ 0.02.
+//!
+//! Input hold: filter surfaces hold their command over the communication step
+//! (their response is exact for a held command). The dual-EMA surfaces ramp
+//! their command linearly from the previous communication point's value to
+//! the new one over the step (a first-order hold with one step of latency):
+//! a staircase command would kick the stiff rod–surface chain at every
+//! communication point (≈ 140 N of rod force per 0.05° stair at 10 ms), which
+//! makes the rod forces depend on the communication step.
 #![forbid(unsafe_code)]
 
 use crate::config::{ActuatorConfig, ConfigError};
@@ -149,12 +157,15 @@ pub struct ActuatorSystem {
     pub surfaces: Vec<SurfaceModel>,
     /// Simulation time, s.
     time: f64,
+    /// Commands of the previous communication point, rad.
+    prev_cmd: [f64; N_SURFACES],
     /// Outputs of the last step.
     outputs: Outputs,
 }
 snapshot::impl_snapshot!(ActuatorSystem {
     surfaces,
     time,
+    prev_cmd,
     outputs
 });
 
@@ -174,6 +185,7 @@ impl ActuatorSystem {
             force_fight: cfg.force_fight,
             surfaces,
             time: 0.0,
+            prev_cmd: [0.0; N_SURFACES],
             outputs: Outputs::default(),
         };
         s.initialize(0.0, &Inputs::default());
@@ -190,6 +202,7 @@ impl ActuatorSystem {
     /// moment; deviations start later, at `force_fight.start_time`.
     pub fn initialize(&mut self, t0: f64, inputs: &Inputs) {
         self.time = t0;
+        self.prev_cmd = inputs.cmd;
         for (k, s) in self.surfaces.iter_mut().enumerate() {
             match s {
                 SurfaceModel::Filter(a) => a.trim(inputs.cmd[k]),
@@ -221,13 +234,18 @@ impl ActuatorSystem {
         let ff = self.force_fight;
         for k in 0..n {
             let t = self.time + k as f64 * h;
+            let frac = (k + 1) as f64 / n as f64;
             for (i, s) in self.surfaces.iter_mut().enumerate() {
                 match s {
                     SurfaceModel::Filter(a) => a.step(inputs.cmd[i], h),
-                    SurfaceModel::DualEma(d) => d.step(inputs.cmd[i], inputs.qbar, inputs.mach, t, &ff, h),
+                    SurfaceModel::DualEma(d) => {
+                        let c = self.prev_cmd[i] + (inputs.cmd[i] - self.prev_cmd[i]) * frac;
+                        d.step(c, inputs.qbar, inputs.mach, t, &ff, h)
+                    }
                 }
             }
         }
+        self.prev_cmd = inputs.cmd;
         self.time += dt;
         self.update_outputs();
     }

@@ -362,12 +362,16 @@ fn results_change_by_less_than_one_percent_when_the_communication_step_halves() 
         for (name, g) in signals {
             let peak = a.iter().map(|(_, o)| g(o).abs()).fold(0.0, f64::max);
             let mut worst: f64 = 0.0;
+            let mut t_worst = 0.0;
             for (k, (t, o)) in a.iter().enumerate() {
                 let (tb, ob) = &b[2 * k + 1];
                 assert!((t - tb).abs() < 1e-9);
-                worst = worst.max((g(o) - g(ob)).abs());
+                if (g(o) - g(ob)).abs() > worst {
+                    worst = (g(o) - g(ob)).abs();
+                    t_worst = *t;
+                }
             }
-            eprintln!("{case:?} {name}: max difference {:.3} % of peak", 100.0 * worst / peak);
+            eprintln!("{case:?} {name}: max difference {:.3} % of peak (at t = {t_worst:.2} s)", 100.0 * worst / peak);
             assert!(worst < 0.01 * peak, "{case:?} {name}: {worst} vs peak {peak}");
         }
     }

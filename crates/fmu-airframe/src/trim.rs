@@ -79,6 +79,13 @@ pub enum TrimError {
         /// α asked for (rad).
         alpha: f64,
     },
+    /// The lift needed exceeds the maximum lift coefficient (below the stall speed).
+    Stall {
+        /// CL needed to carry the weight.
+        cl_required: f64,
+        /// Largest CL over α at this Mach, configuration and elevator 0.
+        cl_max: f64,
+    },
     /// Singular Jacobian (a control has no effect).
     Singular,
     /// The vehicle has no engines.
@@ -98,6 +105,10 @@ impl fmt::Display for TrimError {
             TrimError::Alpha { alpha } => {
                 write!(f, "trim needs angle of attack {:.1}°, beyond the usable range", alpha.to_degrees())
             }
+            TrimError::Stall { cl_required, cl_max } => write!(
+                f,
+                "trim needs CL {cl_required:.3} but CLmax is {cl_max:.3} here: the speed is below the stall speed"
+            ),
             TrimError::Singular => write!(f, "trim Jacobian is singular (a control has no effect)"),
             TrimError::NoEngines => write!(f, "flight trim needs at least one engine"),
         }
@@ -175,6 +186,21 @@ impl Airframe {
         }
         let payload = self.state.mass.payload;
         self.state.mass = self.aircraft.mass.state_for_mass(t.mass, payload);
+        // Stall check before Newton: CL needed for the weight against the largest CL.
+        let mut cl_max = f64::NEG_INFINITY;
+        for i in 0..=100 {
+            self.set_flight_state(t, -0.1 + 0.006 * i as f64, 0.0, 0.0);
+            let m = self.mass_props();
+            let s = self.state.body;
+            cl_max = cl_max.max(self.load_breakdown(&s, &m).coeffs.cl);
+        }
+        let m = self.mass_props();
+        let ad = self.air_data(&self.state.body);
+        let g = self.eom.earth.gravity_ecef(self.state.body.pos_ecef).norm();
+        let cl_required = m.mass * g * t.gamma.cos() / (ad.qbar * self.aircraft.aero.reference.area).max(1e-9);
+        if cl_required > cl_max {
+            return Err(TrimError::Stall { cl_required, cl_max });
+        }
         let mut x = [0.05, 0.0, 0.5];
         let mut iterations = 0;
         let mut r = self.trim_residual(t, x);

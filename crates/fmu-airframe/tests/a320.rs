@@ -103,7 +103,7 @@ fn stall_speeds_match_clmax_clean_and_landing() {
     assert!(af2.trim_flight(&target(500.0, 1.25 * vs, -3f64.to_radians(), 64_500.0)).is_ok());
     let e = af2.trim_flight(&target(500.0, 0.9 * vs, -3f64.to_radians(), 64_500.0)).unwrap_err();
     println!("below stall: {e}");
-    assert!(matches!(e, fmu_airframe::trim::TrimError::Alpha { .. }), "{e}");
+    assert!(matches!(e, fmu_airframe::trim::TrimError::Stall { .. }), "{e}");
 }
 
 #[test]
@@ -143,6 +143,7 @@ fn runway_kinematics_at_rest() {
     let o = af.outputs(None);
     assert!(o.radio_alt.abs() < 1e-6);
     assert!((o.euler.2 - 80f64.to_radians()).abs() < 1e-4, "heading");
-    // Specific force at rest without gear loads is zero (free fall in this model).
-    assert!(o.imu_specific_force.norm() < 1e-9);
+    // Without gear loads the only non-gravitational force at rest is idle thrust.
+    let t: f64 = o.thrust.iter().sum();
+    assert!((o.imu_specific_force - Vec3::new(t / o.mass, 0.0, 0.0)).norm() < 1e-9);
 }

@@ -1,16 +1,16 @@
-//! Navigation helpers local to the FCS: great circles on a sphere and ISA speed of sound.
+//! Navigation helpers of the FCS, on top of the workspace crate `environment`.
 //!
-//! The workspace crate `environment` is meant to own geodesy and atmosphere. At the time
-//! this crate was written it was still empty, so the few functions the flight
-//! management needs live here (see the README); they follow physics.md §2.5 (sphere of
-//! radius 6 371 008.8 m, the IUGG mean Earth radius) and §1 (ISA troposphere and lower
-//! stratosphere). Angles in rad, distances in m, courses from true north, clockwise.
+//! Distances, initial courses, the direct problem and the atmosphere come from
+//! `environment::geodesy` (great circles on the mean sphere, physics.md §2.5) and
+//! `environment::atmosphere` (US76/ISA). Added here: a position type, the arrival course
+//! of the direct problem and along-/cross-track distances relative to a great circle
+//! given by a point and a course. Angles in rad, distances in m, courses from true
+//! north, clockwise.
 #![forbid(unsafe_code)]
 
-use crate::filters::wrap_pi;
 
-/// Mean Earth radius (m), IUGG R1 (physics.md §2.5).
-pub const EARTH_RADIUS: f64 = 6_371_008.8;
+/// Mean Earth radius (m) used by the great-circle formulas (`environment::wgs84::R_MEAN`).
+pub const EARTH_RADIUS: f64 = environment::wgs84::R_MEAN;
 
 /// A geographic position on the sphere (rad).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -33,40 +33,23 @@ impl LatLon {
 
 /// Great-circle distance (m) between two points (haversine).
 pub fn distance(a: LatLon, b: LatLon) -> f64 {
-    let dlat = b.lat - a.lat;
-    let dlon = b.lon - a.lon;
-    let h = (dlat / 2.0).sin().powi(2) + a.lat.cos() * b.lat.cos() * (dlon / 2.0).sin().powi(2);
-    2.0 * EARTH_RADIUS * h.sqrt().min(1.0).asin()
+    environment::geodesy::gc_distance(a.lat, a.lon, b.lat, b.lon)
 }
 
 /// Initial great-circle course (rad, `(-π, π]`) from `a` to `b`.
 pub fn course(a: LatLon, b: LatLon) -> f64 {
-    let dlon = b.lon - a.lon;
-    let y = dlon.sin() * b.lat.cos();
-    let x = a.lat.cos() * b.lat.sin() - a.lat.sin() * b.lat.cos() * dlon.cos();
-    y.atan2(x)
+    environment::geodesy::gc_initial_course(a.lat, a.lon, b.lat, b.lon)
 }
 
 /// Direct problem: the point reached from `a` on initial course `crs` after `dist` m,
 /// and the course (rad) on arrival there.
 pub fn direct(a: LatLon, crs: f64, dist: f64) -> (LatLon, f64) {
     let d = dist / EARTH_RADIUS;
-    let lat2 = (a.lat.sin() * d.cos() + a.lat.cos() * d.sin() * crs.cos())
-        .clamp(-1.0, 1.0)
-        .asin();
-    let lon2 =
-        a.lon + (crs.sin() * d.sin() * a.lat.cos()).atan2(d.cos() - a.lat.sin() * lat2.sin());
-    let b = LatLon {
-        lat: lat2,
-        lon: wrap_pi(lon2),
-    };
-    // Arrival course = reverse of the initial course from b back to a.
-    let back = course(b, a);
-    let arr = if dist.abs() < 1e-6 {
-        crs
-    } else {
-        wrap_pi(back + std::f64::consts::PI)
-    };
+    let (lat2, lon2) = environment::geodesy::gc_direct(a.lat, a.lon, crs, dist);
+    let b = LatLon { lat: lat2, lon: lon2 };
+    // Arrival course from Clairaut's relation (cosφ2·sinθ2 = cosφ1·sinθ1), well
+    // conditioned at any distance.
+    let arr = (crs.sin() * a.lat.cos()).atan2(d.cos() * a.lat.cos() * crs.cos() - a.lat.sin() * d.sin());
     (b, arr)
 }
 
@@ -84,32 +67,14 @@ pub fn along_cross(origin: LatLon, crs: f64, p: LatLon) -> (f64, f64) {
     (at * EARTH_RADIUS, xt * EARTH_RADIUS)
 }
 
-/// ISA speed of sound (m/s) at geometric altitude `h` (m), troposphere and the
-/// isothermal layer up to 20 km (T0 = 288.15 K, lapse 6.5 K/km, γR = 1.4·287.05287).
+/// ISA speed of sound (m/s) at geometric altitude `h` (m).
 pub fn speed_of_sound(h: f64) -> f64 {
-    let r0 = 6_356_766.0;
-    let hg = r0 * h / (r0 + h);
-    let t = if hg < 11_000.0 {
-        288.15 - 0.0065 * hg
-    } else {
-        216.65
-    };
-    (1.4 * 287.052_87 * t).sqrt()
+    environment::atmosphere::isa(h).a
 }
 
-/// ISA density ratio σ = ρ/ρ0 at geometric altitude `h` (m), up to 20 km.
+/// ISA density ratio σ = ρ/ρ0 at geometric altitude `h` (m).
 pub fn density_ratio(h: f64) -> f64 {
-    let r0 = 6_356_766.0;
-    let hg = r0 * h / (r0 + h);
-    let g0 = 9.80665;
-    let r = 287.052_87;
-    if hg < 11_000.0 {
-        let th = 1.0 - 0.0065 * hg / 288.15;
-        th.powf(g0 / (0.0065 * r) - 1.0)
-    } else {
-        let th11: f64 = 216.65 / 288.15;
-        th11.powf(g0 / (0.0065 * r) - 1.0) * (-(g0 * (hg - 11_000.0)) / (r * 216.65)).exp()
-    }
+    environment::atmosphere::isa(h).rho / environment::atmosphere::RHO0
 }
 
 #[cfg(test)]

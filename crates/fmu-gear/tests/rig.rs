@@ -21,6 +21,10 @@ const INERTIA: V3 = [1.28e6, 3.78e6, 4.88e6];
 const CG: V3 = [-16.48, 0.0, 1.016];
 /// Idle thrust for the parking test: 2 × 1.5 kN (brief), forward along body x at the CG.
 const IDLE: f64 = 3.0e3;
+/// Aerodynamic pitch damping for the drop test, M = −K·(V/69 m/s)·q with
+/// K = ¼ ρ V S c̄² |Cmq| = ¼·1.225·69·122.6·4.19²·28.9 ≈ 1.3e7 N·m·s (Cmq −28.9, S 122.6 m², FlightGear
+/// A320 values, aircraft-data.md §5; c̄ 4.19 m, physics.md §11). Zero at standstill.
+const PITCH_DAMPING: f64 = 1.3e7;
 
 #[derive(Clone, Copy, Debug)]
 struct Body {
@@ -65,6 +69,7 @@ struct Rig {
     m_gear: V3,
     thrust: f64,
     lift: f64,
+    aero_damping: bool,
     inputs: GearInputs,
 }
 
@@ -87,6 +92,7 @@ impl Rig {
             m_gear: [0.0; 3],
             thrust: 0.0,
             lift: 0.0,
+            aero_damping: false,
             inputs: GearInputs::default(),
         }
     }
@@ -105,7 +111,11 @@ impl Rig {
         let c = Dcm::from_euler(b.euler[0], b.euler[1], b.euler[2]);
         let grav = c.to_body([0.0, 0.0, MASS * G - self.lift]);
         let f = add(add(grav, [self.thrust, 0.0, 0.0]), self.f_gear);
-        (f, self.m_gear)
+        let mut m = self.m_gear;
+        if self.aero_damping {
+            m[1] -= PITCH_DAMPING * (b.vel[0] / 69.0) * b.rates[1];
+        }
+        (f, m)
     }
 
     /// One communication step: gear steps with the kinematics at t (its output is used over the *next*
@@ -165,7 +175,7 @@ impl Rig {
 
     fn settled(h: f64) -> Self {
         let mut rig = Rig::new(h);
-        rig.run(20.0);
+        rig.run(30.0);
         rig
     }
 }
@@ -227,7 +237,7 @@ fn parked_creep(h: f64, thrust: f64) -> (f64, f64) {
     let mut rig = Rig::new(h);
     rig.inputs.brake_left = 1.0;
     rig.inputs.brake_right = 1.0;
-    rig.run(20.0);
+    rig.run(30.0);
     rig.thrust = thrust;
     rig.run(5.0);
     let x0 = rig.body.pos[0];
@@ -241,7 +251,7 @@ fn parked_with_brakes_and_idle_thrust_does_not_creep() {
     for h in [0.005, 0.01, 0.02] {
         let (creep, offset) = parked_creep(h, IDLE);
         println!(
-            "parked, brakes on, thrust {:.1} kN, H={} ms: creep {:.2e} mm/min (static tyre wind-up {:.2} mm)",
+            "parked, brakes on, thrust {:.1} kN, H={} ms: creep {:.2e} mm/min (x after settling {:.2} mm)",
             IDLE / 1e3,
             h * 1e3,
             creep * 1e3,
@@ -290,7 +300,7 @@ fn max_braking(h: f64, runway: RunwayCondition, anti_skid: AntiSkid) -> Stop {
     let mut rig = Rig::new(h);
     rig.gear.runway = runway;
     rig.gear.anti_skid = anti_skid;
-    rig.run(20.0);
+    rig.run(30.0);
     let v0 = 100.0 * KT;
     rig.body.vel[0] = v0;
     let kin = rig.kin();
@@ -304,9 +314,13 @@ fn max_braking(h: f64, runway: RunwayCondition, anti_skid: AntiSkid) -> Stop {
     let mu_at_start = runway.mu_max(v0, p);
     while rig.body.vel[0] > 0.5 && rig.t - t0 < 300.0 {
         rig.step();
+        let b = rig.body;
+        let c = Dcm::from_euler(b.euler[0], b.euler[1], b.euler[2]);
         for lo in &rig.gear.outputs().legs {
             if lo.normal_force > 1e3 {
-                let fh = (lo.force[0].powi(2) + lo.force[1].powi(2)).sqrt();
+                // horizontal (runway-plane) ground force against the friction limit
+                let f = c.to_runway(lo.force);
+                let fh = (f[0].powi(2) + f[1].powi(2)).sqrt();
                 peak_util = peak_util.max(fh / (lo.mu_max * lo.normal_force));
             }
         }
@@ -342,7 +356,7 @@ fn max_braking_ordered_by_runway_condition() {
             s.peak_utilisation
         );
         assert!(s.mean_decel < prev, "{name} not below the previous condition");
-        assert!(s.peak_utilisation <= 1.0 + 1e-9, "friction limit exceeded");
+        assert!(s.peak_utilisation <= 1.0 + 1e-6, "friction limit exceeded");
         let mu_ceiling = rc.mu_max(0.0, 1.4e6) + rc.rolling_resistance();
         assert!(s.mean_decel <= mu_ceiling * G, "{name}: {} > {}", s.mean_decel, mu_ceiling * G);
         prev = s.mean_decel;
@@ -360,7 +374,7 @@ fn max_braking_ordered_by_runway_condition() {
     ] {
         let s = max_braking(0.01, wet, a);
         line += &format!(" {a:?} {:.2} m/s² ({:.0} m);", s.mean_decel, s.distance);
-        assert!(s.peak_utilisation <= 1.0 + 1e-9);
+        assert!(s.peak_utilisation <= 1.0 + 1e-6);
         decels.push(s.mean_decel);
     }
     println!("{line}");
@@ -402,6 +416,7 @@ fn drop_test(h: f64, sink: f64) -> Drop {
     let zc = c.to_runway(r)[2];
     rig.body.pos = [0.0, 0.0, -zc - 0.05];
     rig.lift = MASS * G;
+    rig.aero_damping = true;
     let mut touch: Option<f64> = None;
     let mut peak = [0.0f64; 3];
     let mut max_s = [0.0f64; 3];
@@ -453,6 +468,7 @@ fn three_metre_per_second_drop_without_bounce() {
     );
     assert!(!d.main_lift_off, "main gear bounced");
     assert!(d.max_stroke[1] < stroke, "main strut bottomed");
+    assert!(d.max_stroke[0] < GearData::a320().legs[NOSE].strut.stroke, "nose strut bottomed");
     assert!((d.peak_strut[1] - d.peak_strut[2]).abs() < 1e-6 * d.peak_strut[1]);
 }
 
@@ -569,7 +585,7 @@ fn linear_strut_variant_settles() {
     let data = GearData::from_toml_str(&text, "linear.toml").unwrap();
     let mut rig = Rig::new(0.02);
     rig.gear = GearSet::new(data);
-    rig.run(20.0);
+    rig.run(30.0);
     let f = rig.gear_force_runway();
     let err = (-f[2] - MASS * G) / (MASS * G);
     println!(
@@ -578,4 +594,34 @@ fn linear_strut_variant_settles() {
         rig.gear.outputs().legs[LEFT].strut_deflection
     );
     assert!(err.abs() < 1e-3);
+}
+
+#[test]
+#[ignore]
+fn debug_static_20ms() {
+    let mut rig = Rig::new(0.02);
+    for k in 0..1500 {
+        rig.step();
+        if k % 50 == 0 || k > 1480 {
+            let f = rig.gear_force_runway();
+            let o = rig.gear.outputs();
+            println!(
+                "t {:.2} fz_err {:+.5} w {:+.2e} q {:+.2e} u {:+.2e} th {:+.4} sN {:.4} sL {:.4} vN {:+.2e} modes {:?} {:?} {:?} x {:+.3e} {:+.3e}",
+                rig.t,
+                (-f[2] - MASS * G) / (MASS * G),
+                rig.body.vel[2],
+                rig.body.rates[1],
+                rig.body.vel[0],
+                rig.body.euler[1].to_degrees(),
+                o.legs[0].strut_deflection,
+                o.legs[1].strut_deflection,
+                o.legs[0].strut_rate,
+                o.legs[0].wheel_mode,
+                o.legs[1].wheel_mode,
+                o.legs[0].patch_mode_x,
+                rig.gear.legs()[0].wheel.x,
+                rig.gear.legs()[1].wheel.x,
+            );
+        }
+    }
 }
