@@ -36,5 +36,6 @@ pub fn all() -> Vec<FmuCrate> {
         entry::<bouncing_ball::BouncingBall>("bouncing-ball", true),
         entry::<oscillator_mass::OscillatorMass>("oscillator-mass", true),
         entry::<oscillator_spring::OscillatorSpring>("oscillator-spring", true),
+        entry::<gain::Gain>("gain", true),
     ]
 }

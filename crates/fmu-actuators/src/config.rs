@@ -34,12 +34,12 @@
 //! and the field, e.g. `actuators.toml:12: field 'time_constant': must be > 0`.
 #![forbid(unsafe_code)]
 
+use crate::ball_screw::BallScrewParams;
 use crate::dual_ema::DualEmaParams;
 use crate::ema::{ControllerParams, EmaParams, RodParams};
 use crate::flexible_aileron::{HingeParams, StructureParams};
 use crate::force_fight::{ForceFightCase, ForceFightParams};
 use crate::motor::MotorParams;
-use crate::ball_screw::BallScrewParams;
 use crate::surface_actuator::{FilterOrder, FilterParams};
 use crate::system::{N_SURFACES, Surface, SurfaceConfig};
 use serde::Deserialize;
@@ -221,7 +221,10 @@ impl Ctx<'_> {
         for (n, raw) in self.text.lines().enumerate() {
             let line = raw.split('#').next().unwrap_or("").trim();
             if line.starts_with('[') {
-                current = line.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+                current = line
+                    .trim_matches(|c| c == '[' || c == ']')
+                    .trim()
+                    .to_string();
                 if current == table {
                     header_line = n + 1;
                     if key.is_none() {
@@ -230,14 +233,12 @@ impl Ctx<'_> {
                 }
                 continue;
             }
-            if current == table {
-                if let Some(k) = key {
-                    if let Some((lhs, _)) = line.split_once('=') {
-                        if lhs.trim() == k {
-                            return n + 1;
-                        }
-                    }
-                }
+            if current == table
+                && let Some(k) = key
+                && let Some((lhs, _)) = line.split_once('=')
+                && lhs.trim() == k
+            {
+                return n + 1;
             }
         }
         header_line.max(1)
@@ -268,7 +269,13 @@ impl Ctx<'_> {
         }
     }
 
-    fn need(&self, table: &str, key: &str, v: Option<f64>, model: &str) -> Result<f64, ConfigError> {
+    fn need(
+        &self,
+        table: &str,
+        key: &str,
+        v: Option<f64>,
+        model: &str,
+    ) -> Result<f64, ConfigError> {
         v.ok_or_else(|| ConfigError {
             file: self.file.to_path_buf(),
             line: self.locate(table, None),
@@ -309,10 +316,16 @@ fn from_toml_error(file: &Path, text: &str, e: &toml::de::Error) -> ConfigError 
         if l.starts_with('[') {
             l.trim_matches(|c| c == '[' || c == ']').trim().to_string()
         } else {
-            l.split_once('=').map(|(k, _)| k.trim().to_string()).unwrap_or_default()
+            l.split_once('=')
+                .map(|(k, _)| k.trim().to_string())
+                .unwrap_or_default()
         }
     };
-    let field = backticked.unwrap_or(if from_line.is_empty() { "<document>".into() } else { from_line });
+    let field = backticked.unwrap_or(if from_line.is_empty() {
+        "<document>".into()
+    } else {
+        from_line
+    });
     ConfigError {
         file: file.to_path_buf(),
         line,
@@ -349,14 +362,19 @@ impl ActuatorConfig {
         let cx = Ctx { file, text };
         let max_substep = cx.positive("numerics", "max_substep", raw.numerics.max_substep)?;
         let f = &raw.force_fight;
-        let case = ForceFightCase::from_index(f.case).map_err(|e| cx.err("force_fight", "case", e.to_string()))?;
+        let case = ForceFightCase::from_index(f.case)
+            .map_err(|e| cx.err("force_fight", "case", e.to_string()))?;
         let force_fight = ForceFightParams {
             case,
             start_time: cx.non_negative("force_fight", "start_time", f.start_time)?,
             gain: if f.gain.is_finite() && f.gain > -1.0 {
                 f.gain
             } else {
-                return Err(cx.err("force_fight", "gain", format!("must be > -1, got {}", f.gain)));
+                return Err(cx.err(
+                    "force_fight",
+                    "gain",
+                    format!("must be > -1, got {}", f.gain),
+                ));
             },
             delay: cx.non_negative("force_fight", "delay", f.delay)?,
             offset: if f.offset.is_finite() {
@@ -380,7 +398,9 @@ impl ActuatorConfig {
         for (surf, r) in Surface::ALL.iter().zip(raws) {
             out.push(surface(&cx, &format!("surfaces.{}", surf.key()), r)?);
         }
-        let surfaces: [SurfaceConfig; N_SURFACES] = out.try_into().map_err(|_| cx.err("surfaces", "", "count"))?;
+        let surfaces: [SurfaceConfig; N_SURFACES] = out
+            .try_into()
+            .map_err(|_| cx.err("surfaces", "", "count"))?;
         Ok(Self {
             max_substep,
             force_fight,
@@ -391,7 +411,11 @@ impl ActuatorConfig {
 
 fn surface(cx: &Ctx<'_>, t: &str, r: RawSurface) -> Result<SurfaceConfig, ConfigError> {
     if !(r.min.is_finite() && r.max.is_finite() && r.min < r.max) {
-        return Err(cx.err(t, "max", format!("limits must satisfy min < max, got [{}, {}]", r.min, r.max)));
+        return Err(cx.err(
+            t,
+            "max",
+            format!("limits must satisfy min < max, got [{}, {}]", r.min, r.max),
+        ));
     }
     let filter_rate = |cx: &Ctx<'_>| -> Result<f64, ConfigError> {
         let v = cx.need(t, "rate_limit", r.rate_limit, &r.model)?;
@@ -545,8 +569,14 @@ mod tests {
     #[test]
     fn the_data_file_parses() {
         let c = ActuatorConfig::load_default().unwrap();
-        assert!(matches!(c.surfaces[Surface::AileronRight.index()], SurfaceConfig::DualEma(_)));
-        assert!(matches!(c.surfaces[Surface::Elevator.index()], SurfaceConfig::Filter(_)));
+        assert!(matches!(
+            c.surfaces[Surface::AileronRight.index()],
+            SurfaceConfig::DualEma(_)
+        ));
+        assert!(matches!(
+            c.surfaces[Surface::Elevator.index()],
+            SurfaceConfig::Filter(_)
+        ));
     }
 
     #[test]
@@ -556,7 +586,10 @@ mod tests {
         assert_eq!(e.file, Path::new("actuators.toml"));
         assert_eq!(e.line, line_of(&t, "\"fast\""));
         assert_eq!(e.field, "time_constant");
-        assert!(e.to_string().starts_with(&format!("actuators.toml:{}: field 'time_constant'", e.line)));
+        assert!(
+            e.to_string()
+                .starts_with(&format!("actuators.toml:{}: field 'time_constant'", e.line))
+        );
     }
 
     #[test]
@@ -582,7 +615,10 @@ mod tests {
         assert_eq!(e.line, line_of(&t, "third_order"));
         let t = text().replacen("case = 0", "case = 9", 1);
         let e = parse_err(&t);
-        assert_eq!((e.field.as_str(), e.line), ("force_fight.case", line_of(&t, "case = 9")));
+        assert_eq!(
+            (e.field.as_str(), e.line),
+            ("force_fight.case", line_of(&t, "case = 9"))
+        );
         let t = text().replacen("[numerics]", "[numerics\n", 1);
         let e = parse_err(&t);
         assert_eq!(e.line, 1 + line_of(&t, "[numerics") - 1, "{e}");

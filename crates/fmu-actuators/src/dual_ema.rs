@@ -117,6 +117,7 @@ impl DualEmaSurface {
     /// Trim at time `t0` (s) at rest for the command `cmd` (rad), dynamic
     /// pressure `qbar` (Pa) and Mach `mach`: both nuts at the command and the
     /// station deflections solving the static equilibrium (Newton iteration).
+    #[allow(clippy::needless_range_loop)] // 2×2 Jacobian written out by index
     pub fn trim(&mut self, t0: f64, cmd: f64, qbar: f64, mach: f64) {
         let p = self.params;
         let xc = self.nut_command(cmd);
@@ -174,7 +175,9 @@ impl DualEmaSurface {
         let xc = self.nut_command(cmd);
         let x_up = r * p.structure.stop_up.sin();
         let x_down = r * p.structure.stop_down.sin();
-        let c2 = self.lane2.command(ff, t, xc, self.ema[1].position(), x_up, x_down);
+        let c2 = self
+            .lane2
+            .command(ff, t, xc, self.ema[1].position(), x_up, x_down);
         if c2.jam && !self.ema[1].is_jammed() {
             self.ema[1].jam();
         }
@@ -184,8 +187,14 @@ impl DualEmaSurface {
         }
         self.ema[0].step(xc, self.force[0], h);
         self.ema[1].step(c2.x_cmd, self.force[1], h);
-        self.surface
-            .step(&self.params.structure, &self.params.hinge, self.force, qbar, mach, h);
+        self.surface.step(
+            &self.params.structure,
+            &self.params.hinge,
+            self.force,
+            qbar,
+            mach,
+            h,
+        );
     }
 
     /// Effective deflection: hinge-share weighted mean of the stations, rad.

@@ -114,7 +114,13 @@ pub struct Ema {
     voltage: f64,
 }
 snapshot::impl_snapshot!(Ema {
-    motor, omega, x, sticking, jammed, ctrl, voltage
+    motor,
+    omega,
+    x,
+    sticking,
+    jammed,
+    ctrl,
+    voltage
 });
 
 impl Ema {
@@ -223,7 +229,10 @@ impl Ema {
         if u_un == u || (u_un > u) != (e_i > 0.0) {
             self.ctrl.current_int += c.current_ki * e_i * h;
         }
-        self.ctrl.current_int = self.ctrl.current_int.clamp(-m.voltage_limit, m.voltage_limit);
+        self.ctrl.current_int = self
+            .ctrl
+            .current_int
+            .clamp(-m.voltage_limit, m.voltage_limit);
         u
     }
 
@@ -307,9 +316,17 @@ pub(crate) mod tests {
             t += H;
         }
         let expect = p.screw.ratio() * p.motor.torque_constant * p.motor.voltage_limit
-            / (p.motor.torque_constant * p.motor.back_emf_constant + p.motor.resistance * p.motor.viscous_friction);
-        assert!((expect - 0.1432).abs() < 1e-3, "independent number {expect}");
-        assert!((e.speed() - expect).abs() < 1e-4 * expect, "speed {} vs {expect}", e.speed());
+            / (p.motor.torque_constant * p.motor.back_emf_constant
+                + p.motor.resistance * p.motor.viscous_friction);
+        assert!(
+            (expect - 0.1432).abs() < 1e-3,
+            "independent number {expect}"
+        );
+        assert!(
+            (e.speed() - expect).abs() < 1e-4 * expect,
+            "speed {} vs {expect}",
+            e.speed()
+        );
     }
 
     #[test]
@@ -330,7 +347,10 @@ pub(crate) mod tests {
             t += H;
         }
         assert!((e.current() - p.motor.current_limit).abs() < 1e-3 * p.motor.current_limit);
-        assert!((f - expect).abs() < 0.01 * expect, "stall force {f} vs {expect}");
+        assert!(
+            (f - expect).abs() < 0.01 * expect,
+            "stall force {f} vs {expect}"
+        );
     }
 
     #[test]
@@ -378,8 +398,15 @@ pub(crate) mod tests {
             2e-4,
             H,
         );
-        assert!((g - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.1 * std::f64::consts::FRAC_1_SQRT_2, "gain {g}");
-        assert!((ph.to_degrees() + 45.0).abs() < 10.0, "phase {}", ph.to_degrees());
+        assert!(
+            (g - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.1 * std::f64::consts::FRAC_1_SQRT_2,
+            "gain {g}"
+        );
+        assert!(
+            (ph.to_degrees() + 45.0).abs() < 10.0,
+            "phase {}",
+            ph.to_degrees()
+        );
     }
 
     #[test]

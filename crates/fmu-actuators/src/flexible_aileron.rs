@@ -102,20 +102,38 @@ impl FlexibleAileron {
 
     /// Twisting moment M_t, N·m.
     pub fn twist_moment(&self, p: &StructureParams) -> f64 {
-        p.torsion_stiffness * (self.delta[0] - self.delta[1]) + p.torsion_damping * (self.rate[0] - self.rate[1])
+        p.torsion_stiffness * (self.delta[0] - self.delta[1])
+            + p.torsion_damping * (self.rate[0] - self.rate[1])
     }
 
     /// Net moment on station `i` except inertia (N·m), for the rod forces `force`.
-    pub fn moment(&self, i: usize, p: &StructureParams, hinge: &HingeParams, force: f64, qbar: f64, mach: f64) -> f64 {
+    pub fn moment(
+        &self,
+        i: usize,
+        p: &StructureParams,
+        hinge: &HingeParams,
+        force: f64,
+        qbar: f64,
+        mach: f64,
+    ) -> f64 {
         let d = self.delta[i];
         let r = self.rate[i];
         let mt = self.twist_moment(p);
         let mt = if i == 0 { -mt } else { mt };
-        p.arm * d.cos() * force + hinge.moment(i, qbar, mach, d) + mt - p.hinge_damping * r + p.stop_moment(d, r)
+        p.arm * d.cos() * force + hinge.moment(i, qbar, mach, d) + mt - p.hinge_damping * r
+            + p.stop_moment(d, r)
     }
 
     /// Advance by `h` (semi-implicit Euler) under the rod forces `force` (N).
-    pub fn step(&mut self, p: &StructureParams, hinge: &HingeParams, force: [f64; 2], qbar: f64, mach: f64, h: f64) {
+    pub fn step(
+        &mut self,
+        p: &StructureParams,
+        hinge: &HingeParams,
+        force: [f64; 2],
+        qbar: f64,
+        mach: f64,
+        h: f64,
+    ) {
         let m0 = self.moment(0, p, hinge, force[0], qbar, mach);
         let m1 = self.moment(1, p, hinge, force[1], qbar, mach);
         self.rate[0] += h * m0 / p.station_inertia[0];

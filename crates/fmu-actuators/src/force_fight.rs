@@ -194,14 +194,25 @@ impl Lane2Modifier {
     /// Lane-2 command at time `t` (s) for the lane-1 nut command `x_c` (m),
     /// the lane-2 nut position `x2` (m) and the nut positions that put the
     /// surface on its up and down stops `x_up`, `x_down` (m).
-    pub fn command(&mut self, p: &ForceFightParams, t: f64, x_c: f64, x2: f64, x_up: f64, x_down: f64) -> Lane2Command {
+    pub fn command(
+        &mut self,
+        p: &ForceFightParams,
+        t: f64,
+        x_c: f64,
+        x2: f64,
+        x_up: f64,
+        x_down: f64,
+    ) -> Lane2Command {
         self.record(t, x_c);
         if !self.active && t >= p.start_time && p.case != ForceFightCase::None {
             self.active = true;
             self.runaway_x0 = x2;
         }
         if !self.active {
-            return Lane2Command { x_cmd: x_c, jam: false };
+            return Lane2Command {
+                x_cmd: x_c,
+                jam: false,
+            };
         }
         let dt = t - p.start_time;
         let x_cmd = match p.case {
@@ -247,7 +258,10 @@ mod tests {
             let c = m.command(&p, t, 0.01 * t, 0.0, -1.0, 1.0);
             if t > 0.5 {
                 // A ramp sampled at 1 kHz and interpolated linearly is exact up to the hold.
-                assert!((c.x_cmd - 0.01 * (t - 0.2)).abs() < 0.01 * DELAY_SAMPLE + 1e-12, "t={t}");
+                assert!(
+                    (c.x_cmd - 0.01 * (t - 0.2)).abs() < 0.01 * DELAY_SAMPLE + 1e-12,
+                    "t={t}"
+                );
             } else {
                 assert_eq!(c.x_cmd, 0.01 * t);
             }

@@ -33,4 +33,6 @@ mod verification;
 pub use config::{ActuatorConfig, ConfigError};
 pub use dual_ema::{DualEmaParams, DualEmaSurface, EmaOutputs, FlexOutputs};
 pub use force_fight::{ForceFightCase, ForceFightParams};
-pub use system::{ActuatorSystem, Inputs, N_SURFACES, Outputs, Surface, SurfaceConfig, SurfaceModel};
+pub use system::{
+    ActuatorSystem, Inputs, N_SURFACES, Outputs, Surface, SurfaceConfig, SurfaceModel,
+};

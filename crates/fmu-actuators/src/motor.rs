@@ -38,7 +38,8 @@ impl MotorParams {
     /// u = R·i + K_e·ω, ω = K_t·u/(K_t·K_e + R·b).
     pub fn no_load_speed(&self, u: f64) -> f64 {
         self.torque_constant * u
-            / (self.torque_constant * self.back_emf_constant + self.resistance * self.viscous_friction)
+            / (self.torque_constant * self.back_emf_constant
+                + self.resistance * self.viscous_friction)
     }
 }
 

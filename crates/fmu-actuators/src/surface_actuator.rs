@@ -168,7 +168,12 @@ pub fn second_order_transition(w: f64, zeta: f64, h: f64) -> [f64; 4] {
     };
     let e = (s * h).exp();
     let d = c - s * sn;
-    [e * d, e * sn, e * sn * (-w * w), e * (d + sn * (-2.0 * zeta * w))]
+    [
+        e * d,
+        e * sn,
+        e * sn * (-w * w),
+        e * (d + sn * (-2.0 * zeta * w)),
+    ]
 }
 
 #[cfg(test)]
@@ -187,7 +192,12 @@ pub(crate) mod tests {
 
     /// Gain and phase (rad) of the response to a unit-amplitude sine at `w`,
     /// by correlation over whole periods after a settling time.
-    pub(crate) fn freq_response(mut sys: impl FnMut(f64, f64) -> f64, w: f64, amp: f64, h: f64) -> (f64, f64) {
+    pub(crate) fn freq_response(
+        mut sys: impl FnMut(f64, f64) -> f64,
+        w: f64,
+        amp: f64,
+        h: f64,
+    ) -> (f64, f64) {
         let period = 2.0 * PI / w;
         let settle = (10.0 * period).max(2.0);
         let n_per = 10.0;
@@ -235,7 +245,11 @@ pub(crate) mod tests {
             a.step(0.4, h);
             t += h;
             max_rate = max_rate.max((a.position() - x0) / h);
-            let expect = if t <= 0.35 { t } else { 0.4 - 0.05 * (-(t - 0.35) / 0.05).exp() };
+            let expect = if t <= 0.35 {
+                t
+            } else {
+                0.4 - 0.05 * (-(t - 0.35) / 0.05).exp()
+            };
             assert!((a.position() - expect).abs() < 1e-12, "t={t}");
         }
         assert!((max_rate - 1.0).abs() < 1e-9, "rate {max_rate}");
@@ -255,8 +269,15 @@ pub(crate) mod tests {
             1e-4,
         );
         // Exact: |G| = 1/√2, phase −45°; tolerance covers the sampled-input hold (h/τ = 0.2 %).
-        assert!((g - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.005, "gain {g}");
-        assert!((ph.to_degrees() + 45.0).abs() < 0.5, "phase {}", ph.to_degrees());
+        assert!(
+            (g - std::f64::consts::FRAC_1_SQRT_2).abs() < 0.005,
+            "gain {g}"
+        );
+        assert!(
+            (ph.to_degrees() + 45.0).abs() < 0.5,
+            "phase {}",
+            ph.to_degrees()
+        );
     }
 
     #[test]
@@ -277,7 +298,10 @@ pub(crate) mod tests {
         for k in 1..=1000 {
             a.step(0.02, h);
             let t = k as f64 * h;
-            let expect = 0.02 * (1.0 - (-z * w * t).exp() * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin()));
+            let expect = 0.02
+                * (1.0
+                    - (-z * w * t).exp()
+                        * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin()));
             assert!((a.position() - expect).abs() < 1e-12, "t={t}");
         }
         let mut a = SurfaceActuator::new(p, 0.0);
@@ -292,7 +316,11 @@ pub(crate) mod tests {
         );
         // |G(jω_n)| = 1/(2ζ), phase −90°.
         assert!((g - 1.0 / (2.0 * z)).abs() < 0.01 / (2.0 * z), "gain {g}");
-        assert!((ph.to_degrees() + 90.0).abs() < 1.0, "phase {}", ph.to_degrees());
+        assert!(
+            (ph.to_degrees() + 90.0).abs() < 1.0,
+            "phase {}",
+            ph.to_degrees()
+        );
     }
 
     #[test]
@@ -315,7 +343,10 @@ pub(crate) mod tests {
             assert!(a.position() >= -0.2 && a.position() <= 0.3);
         }
         assert!(max_rate <= 0.5 + 1e-12);
-        assert!((max_rate - 0.5).abs() < 1e-9, "the limit is reached: {max_rate}");
+        assert!(
+            (max_rate - 0.5).abs() < 1e-9,
+            "the limit is reached: {max_rate}"
+        );
         assert!((a.position() + 0.2).abs() < 1e-9);
     }
 }

@@ -81,6 +81,8 @@ impl Surface {
 }
 
 /// Actuator model of one surface (configuration).
+// Seven surfaces, built once: boxing the large variant would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SurfaceConfig {
     /// First- or second-order filter approximation.
@@ -90,6 +92,8 @@ pub enum SurfaceConfig {
 }
 
 /// Actuator model of one surface with its state.
+// Held inline in a fixed-length vector (no indirection in the step loop).
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum SurfaceModel {
     /// Filter approximation.
@@ -144,7 +148,11 @@ pub struct Outputs {
     /// The first dual-EMA surface's structure outputs.
     pub aileron: FlexOutputs,
 }
-snapshot::impl_snapshot!(Outputs { surface, ema, aileron });
+snapshot::impl_snapshot!(Outputs {
+    surface,
+    ema,
+    aileron
+});
 
 /// All surface actuators of the aircraft.
 #[derive(Debug, Clone, PartialEq)]
@@ -177,7 +185,9 @@ impl ActuatorSystem {
             .iter()
             .map(|s| match s {
                 SurfaceConfig::Filter(p) => SurfaceModel::Filter(SurfaceActuator::new(*p, 0.0)),
-                SurfaceConfig::DualEma(p) => SurfaceModel::DualEma(DualEmaSurface::new(*p, cfg.force_fight.delay)),
+                SurfaceConfig::DualEma(p) => {
+                    SurfaceModel::DualEma(DualEmaSurface::new(*p, cfg.force_fight.delay))
+                }
             })
             .collect();
         let mut s = Self {

@@ -9,12 +9,12 @@
 //!   the runway gives h/b for ground effect), `min_airspeed` (m/s, floor of V in
 //!   the non-dimensional rates) and an optional `[ground]` table (`cg_height` m
 //!   of the CG above the runway at rest on the gear, `pitch` rad).
-//! - `mass.toml`: `empty_mass` kg, `empty_cg` [m], `[empty_inertia]` with `ixx`,
+//! - `mass.toml`: `empty_mass` kg, `empty_cg` (m), `[empty_inertia]` with `ixx`,
 //!   `iyy`, `izz`, `ixz` (kg·m², Ixz = ∫xz dm), `payload_cg`, `max_payload`,
 //!   `default_payload`, `default_fuel` (kg), and `[[tank]]` entries (`name`,
-//!   `capacity` kg, `position` [m], `priority`: lower feeds first).
+//!   `capacity` kg, `position` (m), `priority`: lower feeds first).
 //! - `engines.toml` (optional; no file = unpowered): `[[engine]]` entries with
-//!   `name`, `position` [m, R], `direction` (unit vector, body axes),
+//!   `name`, `position` (m, R), `direction` (unit vector, body axes),
 //!   `max_thrust` N, `bypass_ratio`, `idle_fraction`, `n1_idle`,
 //!   `thrust_exponent`, `tau_n1` and `tau` (s), `accel_rate` and `decel_rate`
 //!   (N1 fraction/s), `reverse_k`, `reverse_deploy_time`, `reverse_stow_time` (s),
@@ -47,7 +47,7 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use environment::{Mat3, Vec3};
+use environment::Vec3;
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -359,10 +359,10 @@ fn find_key(src: &Src, key: &str) -> Option<std::ops::Range<usize>> {
     let mut off = 0;
     for line in src.text.split_inclusive('\n') {
         let t = line.trim_start();
-        if let Some(rest) = t.strip_prefix(key) {
-            if rest.trim_start().starts_with('=') {
-                return Some(off..off + line.len());
-            }
+        if let Some(rest) = t.strip_prefix(key)
+            && rest.trim_start().starts_with('=')
+        {
+            return Some(off..off + line.len());
         }
         off += line.len();
     }
@@ -460,7 +460,11 @@ fn read_csv(dir: &Path, name: &str, dims: usize) -> Result<(Vec<Vec<f64>>, Vec<f
     }
 }
 
-fn vars(src: &Src, names: &Option<Spanned<Vec<String>>>, field: &str) -> Result<Vec<Var>, LoadError> {
+fn vars(
+    src: &Src,
+    names: &Option<Spanned<Vec<String>>>,
+    field: &str,
+) -> Result<Vec<Var>, LoadError> {
     let Some(names) = names else {
         return Ok(Vec::new());
     };
@@ -571,7 +575,8 @@ impl Aircraft {
         // mass.toml
         let msrc = Src::read(dir.join("mass.toml"))?;
         let m: MassFile = msrc.parse()?;
-        if !(*m.empty_mass.get_ref() > 0.0) {
+        let em = *m.empty_mass.get_ref();
+        if em.is_nan() || em <= 0.0 {
             return Err(msrc.err(Some(m.empty_mass.span()), "empty_mass", "must be positive"));
         }
         let i = &m.empty_inertia;
@@ -743,10 +748,5 @@ impl Aircraft {
     /// Load a vehicle shipped in the workspace by folder name.
     pub fn builtin(name: &str) -> Result<Self, LoadError> {
         Self::load(Self::data_root().join(name))
-    }
-
-    /// The inertia of a shape given directly (helper for tests).
-    pub fn inertia(ixx: f64, iyy: f64, izz: f64, ixz: f64) -> Mat3 {
-        inertia_tensor(ixx, iyy, izz, ixz)
     }
 }

@@ -76,22 +76,23 @@ impl FuelModel {
         let ys = [ff_idle, ff_app, ff_climb, ff_to];
         // Solve the 4×4 Vandermonde system by Gaussian elimination.
         let mut a = [[0.0f64; 5]; 4];
-        for i in 0..4 {
-            for j in 0..4 {
-                a[i][j] = xs[i].powi(j as i32);
+        for (row, (x, y)) in a.iter_mut().zip(xs.iter().zip(ys)) {
+            for (j, v) in row.iter_mut().take(4).enumerate() {
+                *v = x.powi(j as i32);
             }
-            a[i][4] = ys[i];
+            row[4] = y;
         }
         for c in 0..4 {
             let p = (c..4)
                 .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
                 .unwrap_or(c);
             a.swap(c, p);
-            for r in 0..4 {
+            let pivot = a[c];
+            for (r, row) in a.iter_mut().enumerate() {
                 if r != c {
-                    let f = a[r][c] / a[c][c];
-                    for k in c..5 {
-                        a[r][k] -= f * a[c][k];
+                    let f = row[c] / pivot[c];
+                    for (v, p) in row.iter_mut().zip(pivot).skip(c) {
+                        *v -= f * p;
                     }
                 }
             }

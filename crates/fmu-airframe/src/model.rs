@@ -63,7 +63,15 @@ pub struct AirframeState {
     /// Fuel burnt since the start (kg).
     pub fuel_used: f64,
 }
-snapshot::impl_snapshot!(AirframeState { time, body, engines, mass, alpha_prev, alpha_dot, fuel_used });
+snapshot::impl_snapshot!(AirframeState {
+    time,
+    body,
+    engines,
+    mass,
+    alpha_prev,
+    alpha_dot,
+    fuel_used
+});
 
 /// Air data at one state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -138,7 +146,9 @@ impl Airframe {
     /// default payload and fuel.
     pub fn new(aircraft: Aircraft, earth: EarthModel) -> Self {
         let n = aircraft.engines.len();
-        let mass = aircraft.mass.state_with(aircraft.default_fuel, aircraft.default_payload);
+        let mass = aircraft
+            .mass
+            .state_with(aircraft.default_fuel, aircraft.default_payload);
         let eom = Eom::new(earth);
         let body = eom.state_from(Geodetic::default(), Vec3::ZERO, (0.0, 0.0, 0.0), Vec3::ZERO);
         Self {
@@ -245,7 +255,11 @@ pub fn air_data(eom: &Eom, s: &RigidBodyState, wind_ned: Vec3, delta_isa: f64) -
     let v_air = s.vel_body - c_bn.mul_vec(wind_ned);
     let tas = v_air.norm();
     let alpha = v_air.z.atan2(v_air.x);
-    let beta = if tas > 0.0 { (v_air.y / tas).clamp(-1.0, 1.0).asin() } else { 0.0 };
+    let beta = if tas > 0.0 {
+        (v_air.y / tas).clamp(-1.0, 1.0).asin()
+    } else {
+        0.0
+    };
     let atm = atmosphere_at(pos.h, delta_isa);
     let mach = tas / atm.a;
     AirData {
@@ -275,14 +289,26 @@ fn h_over_b(ac: &Aircraft, runway: Option<&RunwayFrame>, s: &RigidBodyState, cg:
 
 fn compute_loads(af: &mut Airframe, s: &RigidBodyState, m: &MassProps) -> LoadBreakdown {
     let ad = air_data(&af.eom, s, af.wind_ned, af.delta_isa);
-    let rates = if af.damping_uses_inertial_rates { s.omega_bi } else { af.eom.omega_be(s) };
-    let hat = af.aircraft.aero.hat_rates(ad.tas, rates.to_array(), af.state.alpha_dot);
+    let rates = if af.damping_uses_inertial_rates {
+        s.omega_bi
+    } else {
+        af.eom.omega_be(s)
+    };
+    let hat = af
+        .aircraft
+        .aero
+        .hat_rates(ad.tas, rates.to_array(), af.state.alpha_dot);
     let c = &af.controls;
     let inputs = AeroInputs {
         alpha: ad.alpha,
         beta: ad.beta,
         mach: ad.mach,
-        reynolds: atmosphere::reynolds_number(ad.atm.rho, ad.tas, af.aircraft.aero.reference.chord, ad.atm.mu),
+        reynolds: atmosphere::reynolds_number(
+            ad.atm.rho,
+            ad.tas,
+            af.aircraft.aero.reference.chord,
+            ad.atm.mu,
+        ),
         altitude: ad.pos.h,
         flap: c.flap,
         slat: c.slat,
@@ -300,7 +326,10 @@ fn compute_loads(af: &mut Airframe, s: &RigidBodyState, m: &MassProps) -> LoadBr
         h_over_b: h_over_b(&af.aircraft, af.runway.as_ref(), s, m.cg),
     };
     let coeffs = af.aircraft.aero.coefficients(&inputs);
-    let (f, mo) = af.aircraft.aero.loads(&coeffs, ad.qbar, ad.alpha, ad.beta, m.cg.to_array());
+    let (f, mo) = af
+        .aircraft
+        .aero
+        .loads(&coeffs, ad.qbar, ad.alpha, ad.beta, m.cg.to_array());
     let amb = EngineAmbient {
         pressure: ad.atm.p,
         temperature: ad.atm.t,

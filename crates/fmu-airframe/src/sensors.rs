@@ -98,7 +98,12 @@ impl Airframe {
             cas: ad.cas,
             altitude: ad.pos.h,
         };
-        self.aircraft.engines.iter().zip(&self.state.engines).map(|(e, s)| e.output(s, &amb)).collect()
+        self.aircraft
+            .engines
+            .iter()
+            .zip(&self.state.engines)
+            .map(|(e, s)| e.output(s, &amb))
+            .collect()
     }
 
     /// Runway-relative kinematics (None without a runway).
@@ -173,7 +178,13 @@ impl Airframe {
         out.thrust.resize(n, 0.0);
         out.n1.resize(n, 0.0);
         out.fuel_flow = 0.0;
-        for (i, (e, st)) in self.aircraft.engines.iter().zip(&self.state.engines).enumerate() {
+        for (i, (e, st)) in self
+            .aircraft
+            .engines
+            .iter()
+            .zip(&self.state.engines)
+            .enumerate()
+        {
             let o = e.output(st, &amb);
             out.thrust[i] = o.thrust;
             out.n1[i] = o.n1;

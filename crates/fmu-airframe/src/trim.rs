@@ -95,17 +95,30 @@ pub enum TrimError {
 impl fmt::Display for TrimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            TrimError::NotConverged { iterations, residual } => {
-                write!(f, "trim did not converge in {iterations} iterations (residual {residual:e})")
+            TrimError::NotConverged {
+                iterations,
+                residual,
+            } => {
+                write!(
+                    f,
+                    "trim did not converge in {iterations} iterations (residual {residual:e})"
+                )
             }
             TrimError::ThrottleLimit { throttle } => write!(
                 f,
                 "trim needs throttle {throttle:.3}, outside 0 (idle) … 1 (take-off thrust): not enough thrust or too much"
             ),
             TrimError::Alpha { alpha } => {
-                write!(f, "trim needs angle of attack {:.1}°, beyond the usable range", alpha.to_degrees())
+                write!(
+                    f,
+                    "trim needs angle of attack {:.1}°, beyond the usable range",
+                    alpha.to_degrees()
+                )
             }
-            TrimError::Stall { cl_required, cl_max } => write!(
+            TrimError::Stall {
+                cl_required,
+                cl_max,
+            } => write!(
                 f,
                 "trim needs CL {cl_required:.3} but CLmax is {cl_max:.3} here: the speed is below the stall speed"
             ),
@@ -119,7 +132,8 @@ impl std::error::Error for TrimError {}
 
 fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
     let det = |m: &[[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let d = det(&a);
@@ -145,7 +159,9 @@ impl Airframe {
         let v_air_b = Vec3::new(t.tas * alpha.cos(), 0.0, t.tas * alpha.sin());
         let c_bn = environment::Mat3::from_euler_321(0.0, theta, t.heading);
         let v_ned = c_bn.tmul_vec(v_air_b) + self.wind_ned;
-        let mut s = self.eom.state_from(pos, v_ned, (0.0, theta, t.heading), Vec3::ZERO);
+        let mut s = self
+            .eom
+            .state_from(pos, v_ned, (0.0, theta, t.heading), Vec3::ZERO);
         // No rotation relative to the Earth.
         s.omega_bi = s.q_eb.rotate_inv(self.eom.omega_ie());
         self.state.body = s;
@@ -167,7 +183,13 @@ impl Airframe {
         let m = self.mass_props();
         let s = self.state.body;
         let b = self.load_breakdown(&s, &m);
-        let extra = (x[2] - thr) * self.aircraft.engines.iter().map(|e| e.max_thrust).sum::<f64>();
+        let extra = (x[2] - thr)
+            * self
+                .aircraft
+                .engines
+                .iter()
+                .map(|e| e.max_thrust)
+                .sum::<f64>();
         let loads = crate::eom::Loads {
             force: b.aero_force + b.thrust_force + Vec3::new(extra, 0.0, 0.0) + self.external.force,
             moment: b.aero_moment + b.thrust_moment + self.external.moment,
@@ -197,9 +219,13 @@ impl Airframe {
         let m = self.mass_props();
         let ad = self.air_data(&self.state.body);
         let g = self.eom.earth.gravity_ecef(self.state.body.pos_ecef).norm();
-        let cl_required = m.mass * g * t.gamma.cos() / (ad.qbar * self.aircraft.aero.reference.area).max(1e-9);
+        let cl_required =
+            m.mass * g * t.gamma.cos() / (ad.qbar * self.aircraft.aero.reference.area).max(1e-9);
         if cl_required > cl_max {
-            return Err(TrimError::Stall { cl_required, cl_max });
+            return Err(TrimError::Stall {
+                cl_required,
+                cl_max,
+            });
         }
         let mut x = [0.05, 0.0, 0.5];
         let mut iterations = 0;
@@ -218,7 +244,10 @@ impl Airframe {
                 if cl_at(self, x[0] + 0.01) <= cl_at(self, x[0]) {
                     return Err(TrimError::Alpha { alpha: x[0] });
                 }
-                return Err(TrimError::NotConverged { iterations: 50, residual: norm(&r) });
+                return Err(TrimError::NotConverged {
+                    iterations: 50,
+                    residual: norm(&r),
+                });
             }
             let h = [1e-6, 1e-6, 1e-6];
             let mut jac = [[0.0; 3]; 3];
@@ -233,7 +262,9 @@ impl Airframe {
             let dx = solve3(jac, [-r[0], -r[1], -r[2]]).ok_or(TrimError::Singular)?;
             // Limit the step (α 2°, δe 5°, throttle 0.3).
             let lim = [0.035, 0.087, 0.3];
-            let scale = (0..3).map(|k| (dx[k].abs() / lim[k]).max(1.0)).fold(1.0, f64::max);
+            let scale = (0..3)
+                .map(|k| (dx[k].abs() / lim[k]).max(1.0))
+                .fold(1.0, f64::max);
             for k in 0..3 {
                 x[k] += dx[k] / scale;
             }
@@ -277,14 +308,24 @@ impl Airframe {
     /// `[ground] cg_height` (3 m if absent) with its `pitch`. The gear FMU settles the
     /// exact equilibrium.
     pub fn trim_on_ground(&mut self, runway: RunwayFrame, x: f64) {
-        let (h, pitch) = self.aircraft.ground.map(|g| (g.cg_height, g.pitch)).unwrap_or((3.0, 0.0));
+        let (h, pitch) = self
+            .aircraft
+            .ground
+            .map(|g| (g.cg_height, g.pitch))
+            .unwrap_or((3.0, 0.0));
         let p_e = runway.runway_to_ecef(Vec3::new(x, 0.0, -h));
         let g = self.eom.earth.ellipsoid().ecef_to_geodetic(p_e);
-        let mut s = self.eom.state_from(g, Vec3::ZERO, (0.0, pitch, runway.runway.heading), Vec3::ZERO);
+        let mut s = self.eom.state_from(
+            g,
+            Vec3::ZERO,
+            (0.0, pitch, runway.runway.heading),
+            Vec3::ZERO,
+        );
         s.pos_ecef = p_e;
         // Attitude exactly relative to the runway plane: C_eb = C_re^T C_rwy,b.
         let c_b_rwy = environment::Mat3::from_euler_321(0.0, pitch, 0.0);
-        s.q_eb = environment::Quat::from_dcm(&runway.c_re.transpose().mul_mat(&c_b_rwy.transpose()));
+        s.q_eb =
+            environment::Quat::from_dcm(&runway.c_re.transpose().mul_mat(&c_b_rwy.transpose()));
         s.omega_bi = s.q_eb.rotate_inv(self.eom.omega_ie());
         self.state.body = s;
         for (i, e) in self.aircraft.engines.iter().enumerate() {

@@ -16,11 +16,22 @@ const KT: f64 = 1852.0 / 3600.0;
 const G0: f64 = 9.80665;
 
 fn a320() -> Airframe {
-    Airframe::new(Aircraft::builtin("a320").expect("load a320"), EarthModel::Wgs84Rotating)
+    Airframe::new(
+        Aircraft::builtin("a320").expect("load a320"),
+        EarthModel::Wgs84Rotating,
+    )
 }
 
 fn target(alt: f64, tas: f64, gamma: f64, mass: f64) -> TrimTarget {
-    TrimTarget { lat: 0.8, lon: 0.1, altitude: alt, tas, heading: 1.0, gamma, mass }
+    TrimTarget {
+        lat: 0.8,
+        lon: 0.1,
+        altitude: alt,
+        tas,
+        heading: 1.0,
+        gamma,
+        mass,
+    }
 }
 
 #[test]
@@ -28,15 +39,32 @@ fn cruise_trim_fl390_m078_65t() {
     let mut af = a320();
     let h = 39_000.0 * FT;
     let tas = 0.78 * atmosphere::isa(h).a;
-    let r = af.trim_flight(&target(h, tas, 0.0, 65_000.0)).expect("cruise trim");
+    let r = af
+        .trim_flight(&target(h, tas, 0.0, 65_000.0))
+        .expect("cruise trim");
     let ff_kgh = r.fuel_flow * 3600.0;
     println!(
         "FL390 M0.78 65 t: alpha {:.2} deg, elevator {:.2} deg, throttle {:.3}, thrust/engine {:.1} kN, CL {:.3}, CD {:.4}, L/D {:.2}, fuel {:.0} kg/h ({} iterations)",
-        r.alpha.to_degrees(), r.elevator.to_degrees(), r.throttle, r.thrust_per_engine / 1000.0, r.cl, r.cd, r.lift_to_drag, ff_kgh, r.iterations
+        r.alpha.to_degrees(),
+        r.elevator.to_degrees(),
+        r.throttle,
+        r.thrust_per_engine / 1000.0,
+        r.cl,
+        r.cd,
+        r.lift_to_drag,
+        ff_kgh,
+        r.iterations
     );
-    assert!((17.0..=19.0).contains(&r.lift_to_drag), "L/D {}", r.lift_to_drag);
+    assert!(
+        (17.0..=19.0).contains(&r.lift_to_drag),
+        "L/D {}",
+        r.lift_to_drag
+    );
     // OpenAP 2,592 kg/h (aircraft-data.md §3) ± 10 %.
-    assert!((ff_kgh / 2592.0 - 1.0).abs() <= 0.10, "fuel flow {ff_kgh} kg/h");
+    assert!(
+        (ff_kgh / 2592.0 - 1.0).abs() <= 0.10,
+        "fuel flow {ff_kgh} kg/h"
+    );
     // The trimmed state stays put: 10 s of flight change the speed and height very little.
     let h0 = af.eom.geodetic(&af.state.body).h;
     let v0 = af.state.body.vel_body.norm();
@@ -58,7 +86,13 @@ fn takeoff_static_thrust_two_times_118_kn() {
         *t = 1.0;
     }
     // Spool up with the body held (the gear is another FMU): only the engines advance.
-    let amb = EngineAmbient { pressure: atmosphere::P0, temperature: atmosphere::T0, mach: 0.0, cas: 0.0, altitude: 0.0 };
+    let amb = EngineAmbient {
+        pressure: atmosphere::P0,
+        temperature: atmosphere::T0,
+        mach: 0.0,
+        cas: 0.0,
+        altitude: 0.0,
+    };
     let mut total = 0.0;
     for (e, s) in af.aircraft.engines.iter().zip(af.state.engines.iter_mut()) {
         for _ in 0..2000 {
@@ -66,7 +100,10 @@ fn takeoff_static_thrust_two_times_118_kn() {
         }
         total += e.output(s, &amb).thrust;
     }
-    println!("static sea-level take-off thrust {:.1} kN total", total / 1000.0);
+    println!(
+        "static sea-level take-off thrust {:.1} kN total",
+        total / 1000.0
+    );
     assert!((total / 2.0 - 117_900.0).abs() < 1_000.0);
     assert_eq!(af.aircraft.engines.len(), 2);
 }
@@ -74,7 +111,13 @@ fn takeoff_static_thrust_two_times_118_kn() {
 fn clmax(af: &mut Airframe, flap_deg: f64) -> f64 {
     let mut best: f64 = 0.0;
     for i in 0..400 {
-        let x = AeroInputs { alpha: (i as f64 * 0.1).to_radians(), mach: 0.2, flap: flap_deg.to_radians(), h_over_b: 10.0, ..Default::default() };
+        let x = AeroInputs {
+            alpha: (i as f64 * 0.1).to_radians(),
+            mach: 0.2,
+            flap: flap_deg.to_radians(),
+            h_over_b: 10.0,
+            ..Default::default()
+        };
         best = best.max(af.aircraft.aero.coefficients(&x).cl);
     }
     best
@@ -94,16 +137,27 @@ fn stall_speeds_match_clmax_clean_and_landing() {
     let vs = (2.0 * w / (atmosphere::RHO0 * s * cl)).sqrt();
     let vapp = (1.23 * vs + 5.0 * KT) / KT;
     let vs_clean = (2.0 * w / (atmosphere::RHO0 * s * c0)).sqrt() / KT;
-    println!("CLmax clean {c0:.3} landing {cl:.3}; VS1g clean {vs_clean:.0} kt, landing {:.0} kt, Vapp {vapp:.0} kt", vs / KT);
+    println!(
+        "CLmax clean {c0:.3} landing {cl:.3}; VS1g clean {vs_clean:.0} kt, landing {:.0} kt, Vapp {vapp:.0} kt",
+        vs / KT
+    );
     assert!((vapp - 134.0).abs() < 6.0, "Vapp {vapp} kt");
     // A trim just above the landing stall speed works; below it fails with a clear error.
     let mut af2 = a320();
     af2.controls.flap = 30f64.to_radians();
     af2.controls.gear = 1.0;
-    assert!(af2.trim_flight(&target(500.0, 1.25 * vs, -3f64.to_radians(), 64_500.0)).is_ok());
-    let e = af2.trim_flight(&target(500.0, 0.9 * vs, -3f64.to_radians(), 64_500.0)).unwrap_err();
+    assert!(
+        af2.trim_flight(&target(500.0, 1.25 * vs, -3f64.to_radians(), 64_500.0))
+            .is_ok()
+    );
+    let e = af2
+        .trim_flight(&target(500.0, 0.9 * vs, -3f64.to_radians(), 64_500.0))
+        .unwrap_err();
     println!("below stall: {e}");
-    assert!(matches!(e, fmu_airframe::trim::TrimError::Stall { .. }), "{e}");
+    assert!(
+        matches!(e, fmu_airframe::trim::TrimError::Stall { .. }),
+        "{e}"
+    );
 }
 
 #[test]
@@ -114,7 +168,10 @@ fn climb_rate_at_mtow_fl100() {
     let tas = atmosphere::tas_from_cas(250.0 * KT, &atm);
     // Find the flight-path angle at which the trim needs full throttle (secant method).
     let mtow = 77_000.0; // CeRAS CSR-01
-    let thr = |af: &mut Airframe, g: f64| af.trim_flight(&target(h, tas, g, mtow)).map(|r| r.throttle - 1.0);
+    let thr = |af: &mut Airframe, g: f64| {
+        af.trim_flight(&target(h, tas, g, mtow))
+            .map(|r| r.throttle - 1.0)
+    };
     let (mut g0, mut g1) = (0.0, 0.1);
     let (mut f0, mut f1) = (thr(&mut af, g0).unwrap(), thr(&mut af, g1).unwrap_or(0.5));
     for _ in 0..30 {
@@ -127,7 +184,10 @@ fn climb_rate_at_mtow_fl100() {
         f1 = thr(&mut af, g1).unwrap_or(0.5);
     }
     let roc_fpm = tas * g1.sin() / FT * 60.0;
-    println!("FL100 250 KCAS at 77 t, take-off thrust: gamma {:.2} deg, ROC {roc_fpm:.0} ft/min", g1.to_degrees());
+    println!(
+        "FL100 250 KCAS at 77 t, take-off thrust: gamma {:.2} deg, ROC {roc_fpm:.0} ft/min",
+        g1.to_degrees()
+    );
     assert!((1500.0..=3500.0).contains(&roc_fpm), "ROC {roc_fpm}");
 }
 
@@ -137,7 +197,11 @@ fn runway_kinematics_at_rest() {
     let rwy = Runway::from_deg(48.0, 11.0, 450.0, 80.0, 4000.0, 60.0).frame();
     af.trim_on_ground(rwy, 300.0);
     let k = af.runway_kinematics().unwrap();
-    assert!((k.pos - Vec3::new(300.0, 0.0, -3.4)).norm() < 1e-6, "{:?}", k.pos);
+    assert!(
+        (k.pos - Vec3::new(300.0, 0.0, -3.4)).norm() < 1e-6,
+        "{:?}",
+        k.pos
+    );
     assert!(k.euler.2.abs() < 1e-9 && k.euler.1.abs() < 1e-9);
     assert!(k.vel_body.norm() < 1e-12 && k.omega_body.norm() < 1e-15);
     let o = af.outputs(None);

@@ -34,12 +34,18 @@ fn malformed_files_name_file_line_and_field() {
     );
     let e = Aircraft::load(&dir).unwrap_err();
     println!("{e}");
-    assert!(e.file.ends_with("aero.toml") && e.line == 5 && e.field == "CL.x.breakpoints", "{e}");
+    assert!(
+        e.file.ends_with("aero.toml") && e.line == 5 && e.field == "CL.x.breakpoints",
+        "{e}"
+    );
     let dir = scratch("bad-type", "[[CD]]\nname = \"x\"\nvalue = \"high\"\n");
     let e = Aircraft::load(&dir).unwrap_err();
     println!("{e}");
     assert!(e.line == 3 && e.field == "value", "{e}");
-    let dir = scratch("bad-var", "[[CD]]\nname = \"x\"\nvalue = 1.0\nmultiply = [\"alfa\"]\n");
+    let dir = scratch(
+        "bad-var",
+        "[[CD]]\nname = \"x\"\nvalue = 1.0\nmultiply = [\"alfa\"]\n",
+    );
     let e = Aircraft::load(&dir).unwrap_err();
     println!("{e}");
     assert!(e.line == 4 && e.message.contains("alfa"), "{e}");
@@ -47,20 +53,45 @@ fn malformed_files_name_file_line_and_field() {
 
 #[test]
 fn csv_tables_load() {
-    let dir = scratch("csv", "[[CD]]\nname = \"m\"\ninputs = [\"alpha\", \"mach\"]\ncsv = \"cd.csv\"\n");
-    std::fs::write(dir.join("cd.csv"), "# alpha rows, mach columns\nalpha\\mach, 0.0, 1.0\n0.0, 0.1, 0.2\n1.0, 0.3, 0.4\n").unwrap();
+    let dir = scratch(
+        "csv",
+        "[[CD]]\nname = \"m\"\ninputs = [\"alpha\", \"mach\"]\ncsv = \"cd.csv\"\n",
+    );
+    std::fs::write(
+        dir.join("cd.csv"),
+        "# alpha rows, mach columns\nalpha\\mach, 0.0, 1.0\n0.0, 0.1, 0.2\n1.0, 0.3, 0.4\n",
+    )
+    .unwrap();
     let mut a = Aircraft::load(&dir).unwrap();
-    let x = fmu_airframe::aero::AeroInputs { alpha: 0.5, mach: 0.5, ..Default::default() };
+    let x = fmu_airframe::aero::AeroInputs {
+        alpha: 0.5,
+        mach: 0.5,
+        ..Default::default()
+    };
     assert!((a.aero.coefficients(&x).cd - 0.25).abs() < 1e-12);
     std::fs::write(dir.join("cd.csv"), "alpha, 0.0, 1.0\n0.0, 0.1, x\n").unwrap();
     let e = Aircraft::load(&dir).unwrap_err();
-    assert!(e.file.ends_with("cd.csv") && e.line == 2 && e.field == "column 3", "{e}");
+    assert!(
+        e.file.ends_with("cd.csv") && e.line == 2 && e.field == "column 3",
+        "{e}"
+    );
 }
 
 #[test]
 fn state_snapshot_round_trips_bit_exact() {
-    let mut af = Airframe::new(Aircraft::builtin("a320").unwrap(), EarthModel::Wgs84Rotating);
-    let t = fmu_airframe::trim::TrimTarget { lat: 0.5, lon: 0.2, altitude: 3000.0, tas: 140.0, heading: 0.3, gamma: 0.0, mass: 70_000.0 };
+    let mut af = Airframe::new(
+        Aircraft::builtin("a320").unwrap(),
+        EarthModel::Wgs84Rotating,
+    );
+    let t = fmu_airframe::trim::TrimTarget {
+        lat: 0.5,
+        lon: 0.2,
+        altitude: 3000.0,
+        tas: 140.0,
+        heading: 0.3,
+        gamma: 0.0,
+        mass: 70_000.0,
+    };
     af.trim_flight(&t).unwrap();
     af.controls.throttle[0] = 0.9;
     af.step(1.0, 10);
@@ -68,10 +99,17 @@ fn state_snapshot_round_trips_bit_exact() {
     af.state.save(&mut bytes);
     let mut b = af.clone();
     af.step(2.0, 20);
-    let mut restored = AirframeState { engines: b.state.engines.clone(), mass: b.state.mass.clone(), ..Default::default() };
+    let mut restored = AirframeState {
+        engines: b.state.engines.clone(),
+        mass: b.state.mass.clone(),
+        ..Default::default()
+    };
     restored.load(&mut Reader::new(&bytes)).unwrap();
     b.state = restored;
     b.step(2.0, 20);
-    assert_eq!(af.state.body.pos_ecef.x.to_bits(), b.state.body.pos_ecef.x.to_bits());
+    assert_eq!(
+        af.state.body.pos_ecef.x.to_bits(),
+        b.state.body.pos_ecef.x.to_bits()
+    );
     assert_eq!(af.state.mass.fuel, b.state.mass.fuel);
 }

@@ -47,13 +47,20 @@ fn read_csv(path: &std::path::Path) -> Run {
     let head: Vec<&str> = lines.next().unwrap().split(',').map(str::trim).collect();
     let mut out = Run::new();
     for l in lines {
-        let v: Vec<f64> = l.split(',').map(|s| s.trim().parse().unwrap_or(f64::NAN)).collect();
+        let v: Vec<f64> = l
+            .split(',')
+            .map(|s| s.trim().parse().unwrap_or(f64::NAN))
+            .collect();
         let t = v[0];
         let tick = (t * 10.0).round() as i64;
         if ((t * 10.0) - tick as f64).abs() > 1e-3 {
             continue; // sim_05's 100 Hz rows between the 0.1 s rows
         }
-        let row = head.iter().zip(&v).map(|(h, x)| (h.to_string(), *x)).collect();
+        let row = head
+            .iter()
+            .zip(&v)
+            .map(|(h, x)| (h.to_string(), *x))
+            .collect();
         out.insert(tick, row);
     }
     out
@@ -80,7 +87,10 @@ fn wrap180(x: f64) -> f64 {
 fn run_case(c: &Case) {
     let dir = nesc_dir().join(c.folder);
     let mut tools: Vec<(String, Run)> = Vec::new();
-    let mut names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     names.sort();
     for p in names {
         let stem = p.file_stem().unwrap().to_string_lossy().to_string();
@@ -93,7 +103,14 @@ fn run_case(c: &Case) {
     let mut ac = Aircraft::builtin(c.vehicle).unwrap();
     if c.clear_aero {
         let a = &mut ac.aero;
-        for l in [&mut a.cl, &mut a.cd, &mut a.cy, &mut a.c_roll, &mut a.cm, &mut a.cn] {
+        for l in [
+            &mut a.cl,
+            &mut a.cd,
+            &mut a.cy,
+            &mut a.c_roll,
+            &mut a.cm,
+            &mut a.cn,
+        ] {
             l.clear();
         }
     }
@@ -101,7 +118,11 @@ fn run_case(c: &Case) {
     af.state.body = af.eom.state_from(
         Geodetic::new(0.0, 0.0, c.h0_ft * FT),
         Vec3::from_array(c.v_ned_ft) * FT,
-        (c.euler_deg[2] * D2R, c.euler_deg[1] * D2R, c.euler_deg[0] * D2R),
+        (
+            c.euler_deg[2] * D2R,
+            c.euler_deg[1] * D2R,
+            c.euler_deg[0] * D2R,
+        ),
         Vec3::from_array(c.pqr_deg) * D2R,
     );
     af.reset_alpha_memory();
@@ -142,13 +163,18 @@ fn run_case(c: &Case) {
         for (tick, mine) in &ours {
             let mut vals = Vec::new();
             for (tool, run) in &tools {
-                if c.exclude.iter().any(|(t, g)| t == tool && (*g == "all" || g == group)) {
+                if c.exclude
+                    .iter()
+                    .any(|(t, g)| t == tool && (*g == "all" || g == group))
+                {
                     continue;
                 }
-                if let Some(v) = run.get(tick).and_then(|r| r.get(*col)) {
-                    if v.is_finite() {
-                        vals.push(*v);
-                    }
+                if let Some(v) = run
+                    .get(tick)
+                    .and_then(|r| r.get(*col))
+                    .filter(|v| v.is_finite())
+                {
+                    vals.push(*v);
                 }
             }
             if vals.len() < 2 {
@@ -156,7 +182,10 @@ fn run_case(c: &Case) {
             }
             used_any = true;
             let r0 = vals[0];
-            let rel: Vec<f64> = vals.iter().map(|v| if is_angle { wrap180(v - r0) } else { v - r0 }).collect();
+            let rel: Vec<f64> = vals
+                .iter()
+                .map(|v| if is_angle { wrap180(v - r0) } else { v - r0 })
+                .collect();
             let mean = rel.iter().sum::<f64>() / rel.len() as f64;
             let lo = rel.iter().cloned().fold(f64::INFINITY, f64::min);
             let hi = rel.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
@@ -176,7 +205,12 @@ fn run_case(c: &Case) {
             "  {col:34} max |ours-mean| {err_max:10.3e} at t={:4.1}  spread {spread_max:9.2e}  tol {tol:9.2e}",
             err_t as f64 / 10.0
         );
-        assert!(err_max <= tol, "case {:02} {col}: error {err_max:e} > tolerance {tol:e} at t = {}", c.num, err_t as f64 / 10.0);
+        assert!(
+            err_max <= tol,
+            "case {:02} {col}: error {err_max:e} > tolerance {tol:e} at t = {}",
+            c.num,
+            err_t as f64 / 10.0
+        );
     }
 }
 

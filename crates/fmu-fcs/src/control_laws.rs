@@ -116,7 +116,12 @@ impl Default for RollLoop {
     fn default() -> Self {
         let mut pi = Pi::new(3.0, 0.6, -1.0, 1.0);
         pi.band = 2.0 * DEG;
-        Self { k_p: 2.0, pi, limit: 25.0 * DEG, out: 0.0 }
+        Self {
+            k_p: 2.0,
+            pi,
+            limit: 25.0 * DEG,
+            out: 0.0,
+        }
     }
 }
 
@@ -400,10 +405,10 @@ mod tests {
             let dw = zu * u + zw * w + Self::V0 * q + zde * de;
             let dq = mw * w + mq * q + mde * de;
             let dth = q;
-            // Semi-implicit Euler with substeps is adequate here.
+            // Explicit Euler with four substeps per FCS step is adequate here.
             let d = [du, dw, dq, dth];
-            for k in 0..4 {
-                self.x[k] += d[k] * dt;
+            for (x, dx) in self.x.iter_mut().zip(d) {
+                *x += dx * dt;
             }
         }
     }
@@ -460,7 +465,13 @@ mod tests {
 
     #[test]
     fn roll_loop_holds_bank_with_zero_error() {
-        let mut plant = Lateral { p: 0.0, phi: 0.0, chi: 0.0, v: 70.0, lda: 1.0 };
+        let mut plant = Lateral {
+            p: 0.0,
+            phi: 0.0,
+            chi: 0.0,
+            v: 70.0,
+            lda: 1.0,
+        };
         let mut rl = RollLoop::default();
         let cmd = 30.0 * DEG;
         let mut peak: f64 = 0.0;
@@ -490,7 +501,13 @@ mod tests {
         let v = 200.0;
         let qbar = 0.5 * 0.38 * v * v;
         // Aileron effectiveness grows with dynamic pressure.
-        let mut plant = Lateral { p: 0.0, phi: 0.0, chi: 0.0, v, lda: qbar / 3000.0 };
+        let mut plant = Lateral {
+            p: 0.0,
+            phi: 0.0,
+            chi: 0.0,
+            v,
+            lda: qbar / 3000.0,
+        };
         let mut ch = CourseHold::default();
         let mut rl = RollLoop::default();
         let cmd = 45.0 * DEG;

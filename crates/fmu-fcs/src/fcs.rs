@@ -1,15 +1,17 @@
 //! The flight control system: sensors in, commands out, one call per step.
 #![forbid(unsafe_code)]
 
-use crate::control_laws::{CourseHold, GainSchedule, PitchLoop, RollLoop, Tecs, TecsInput, YawDamper};
-use crate::filters::{clamp, wrap_pi, FirstOrder, RateLimiter};
+use crate::control_laws::{
+    CourseHold, GainSchedule, PitchLoop, RollLoop, Tecs, TecsInput, YawDamper,
+};
+use crate::filters::{FirstOrder, RateLimiter, clamp, wrap_pi};
 use crate::flight_state::{FlightState, StateInputs, StateMachine, Thresholds};
-use crate::mission::{Mission, PhaseKind};
-use crate::modes::{Approach, GroundTrack, Landing, TakeoffPhase, TaxiSpeed, Takeoff};
+use crate::mission::Mission;
+use crate::modes::{Approach, GroundTrack, Landing, Takeoff, TakeoffPhase, TaxiSpeed};
 use crate::nav::{self, LatLon};
 use crate::trajectory::{Reference, Tracker, Trajectory};
 use crate::units::{DEG, FT, G0, KT, RHO0};
-use snapshot::{impl_snapshot, impl_snapshot_enum, Reader, Snapshot, SnapshotError};
+use snapshot::{Reader, Snapshot, SnapshotError, impl_snapshot, impl_snapshot_enum};
 use std::sync::Arc;
 
 /// Sensor inputs (docs/interfaces.md "Airframe and LandingGear → FlightControl"), SI units.
@@ -319,7 +321,13 @@ impl Fcs {
         st.takeoff.vr = params.vr;
         st.takeoff.v2 = params.v2;
         st.tracker = Tracker::new(0.0);
-        Self { traj, params, sched: GainSchedule::default(), ground: GroundTrack::default(), st }
+        Self {
+            traj,
+            params,
+            sched: GainSchedule::default(),
+            ground: GroundTrack::default(),
+            st,
+        }
     }
 
     /// Current flight state.
@@ -342,8 +350,15 @@ impl Fcs {
     /// Initialise the reference time from the initial conditions (call before the
     /// first step if the simulation does not start at the gate).
     pub fn initialise(&mut self, s: &Sensors) {
-        let (s_ac, _) = self.traj.along_cross(LatLon { lat: s.lat, lon: s.lon });
-        let t = if s.wow && s.gs < 1.0 && s_ac.abs() < 50.0 { 0.0 } else { self.traj.t_of_s(s_ac) };
+        let (s_ac, _) = self.traj.along_cross(LatLon {
+            lat: s.lat,
+            lon: s.lon,
+        });
+        let t = if s.wow && s.gs < 1.0 && s_ac.abs() < 50.0 {
+            0.0
+        } else {
+            self.traj.t_of_s(s_ac)
+        };
         self.st.tracker = Tracker::new(t);
         self.st.tas_prev = s.tas;
         self.st.started = false;
@@ -357,19 +372,34 @@ impl Fcs {
         let st = &mut self.st;
         st.time += dt;
         // Derived signals.
-        let pos = LatLon { lat: s.lat, lon: s.lon };
+        let pos = LatLon {
+            lat: s.lat,
+            lon: s.lon,
+        };
         let (s_ac, xtk) = traj.along_cross(pos);
         let dist_thr = traj.threshold_s - s_ac;
         let h_aal = s.h - rw.elevation;
-        let height = if s.radio_alt.is_finite() && s.radio_alt < 1500.0 { s.radio_alt } else { h_aal };
+        let height = if s.radio_alt.is_finite() && s.radio_alt < 1500.0 {
+            s.radio_alt
+        } else {
+            h_aal
+        };
         let qbar = 0.5 * RHO0 * s.cas * s.cas;
         let k = self.sched.factor(qbar);
         let h_dot = -s.vd;
         let v = s.tas.max(1.0);
-        let raw_vdot = if st.started { (s.tas - st.tas_prev) / dt } else { 0.0 };
+        let raw_vdot = if st.started {
+            (s.tas - st.tas_prev) / dt
+        } else {
+            0.0
+        };
         let v_dot = st.vdot.step(raw_vdot, dt);
         st.tas_prev = s.tas;
-        let gamma = if s.gs > 10.0 { (h_dot / v).clamp(-1.0, 1.0).asin() } else { 0.0 };
+        let gamma = if s.gs > 10.0 {
+            (h_dot / v).clamp(-1.0, 1.0).asin()
+        } else {
+            0.0
+        };
 
         // Trajectory reference with state feedback.
         st.tracker.clock_only = matches!(st.sm.state, FlightState::UN | FlightState::RU);
@@ -409,7 +439,11 @@ impl Fcs {
             st.takeoff.reject(s.gs);
         }
 
-        let mut cmd = Commands { gear_down: true, stabilizer: st.cmd.stabilizer, ..Default::default() };
+        let mut cmd = Commands {
+            gear_down: true,
+            stabilizer: st.cmd.stabilizer,
+            ..Default::default()
+        };
         let mut g = Guidance {
             h_cmd: rf.alt,
             gamma_cmd: rf.gamma,
@@ -437,18 +471,30 @@ impl Fcs {
                 st.taxi.thr.reset(0.0);
             }
             FlightState::TA => {
-                let v_c = if st.sm.landed && t_ref >= traj.end_time - 1e-6 { 0.0 } else { rf.v.min(15.0) };
+                let v_c = if st.sm.landed && t_ref >= traj.end_time - 1e-6 {
+                    0.0
+                } else {
+                    rf.v.min(15.0)
+                };
                 let (thr, brk) = st.taxi.step(v_c, s.gs, dt);
                 throttle = thr;
                 cmd.brake_left = brk;
                 cmd.brake_right = brk;
                 g.v_cmd = v_c;
                 ground_lateral = true;
-                flap_c = if st.sm.landed { 0.0 } else { self.params.flap_takeoff };
+                flap_c = if st.sm.landed {
+                    0.0
+                } else {
+                    self.params.flap_takeoff
+                };
             }
             FlightState::TO => {
                 if entered {
-                    st.takeoff.phase = if st.rto { TakeoffPhase::Rejected } else { TakeoffPhase::Roll };
+                    st.takeoff.phase = if st.rto {
+                        TakeoffPhase::Rejected
+                    } else {
+                        TakeoffPhase::Roll
+                    };
                     st.takeoff.thr.reset(st.cmd.throttle[0]);
                 }
                 let d = st.takeoff.step(s.cas, s.gs, s.theta, st.sm.wow.out, dt);
@@ -484,7 +530,8 @@ impl Fcs {
                         v_dot_ff: rf.v_dot,
                         v_dot,
                         gamma_override: None,
-                        k_throttle: self.params.weight_to_thrust / nav::density_ratio(s.h.max(0.0)).powf(0.75),
+                        k_throttle: self.params.weight_to_thrust
+                            / nav::density_ratio(s.h.max(0.0)).powf(0.75),
                     },
                     dt,
                 );
@@ -493,7 +540,11 @@ impl Fcs {
                 g.gamma_cmd = st.tecs.gamma_c;
                 in_air_lateral = true;
                 cmd.gear_down = false;
-                flap_c = if s.cas < 190.0 * KT && height < 3000.0 { self.params.flap_takeoff } else { 0.0 };
+                flap_c = if s.cas < 190.0 * KT && height < 3000.0 {
+                    self.params.flap_takeoff
+                } else {
+                    0.0
+                };
                 trim_active = true;
             }
             FlightState::AP => {
@@ -508,17 +559,30 @@ impl Fcs {
                 // Vertical deviation from the glide path (ILS, else runway geometry).
                 let gp_x = 15.24 / rw.glide_slope.tan(); // GP antenna for a 50 ft RDH
                 let d_gpi = (dist_thr + gp_x).max(1.0);
-                let d_v = if s.ils_valid { d_gpi * s.gs_dev.tan() } else { h_aal - d_gpi * rw.glide_slope.tan() };
+                let d_v = if s.ils_valid {
+                    d_gpi * s.gs_dev.tan()
+                } else {
+                    h_aal - d_gpi * rw.glide_slope.tan()
+                };
                 let gp_alt = rw.elevation + d_gpi * rw.glide_slope.tan();
-                if !st.approach.gs_captured && d_v.abs() < (0.004 * d_gpi).max(15.0) && dist_thr < 30_000.0 {
+                if !st.approach.gs_captured
+                    && d_v.abs() < (0.004 * d_gpi).max(15.0)
+                    && dist_thr < 30_000.0
+                {
                     st.approach.gs_captured = true;
                 }
-                if !st.approach.loc_captured && (s.ils_valid && s.loc_dev.abs() < 2.0 * DEG || xtk.abs() < 200.0) {
+                if !st.approach.loc_captured
+                    && (s.ils_valid && s.loc_dev.abs() < 2.0 * DEG || xtk.abs() < 200.0)
+                {
                     st.approach.loc_captured = true;
                 }
                 // Flare.
-                if !st.approach.flare && st.approach.gs_captured && height < st.approach.flare_height {
-                    st.approach.engage_flare(height, (-h_dot).max(0.0), s.gs, gamma, s.theta);
+                if !st.approach.flare
+                    && st.approach.gs_captured
+                    && height < st.approach.flare_height
+                {
+                    st.approach
+                        .engage_flare(height, (-h_dot).max(0.0), s.gs, gamma, s.theta);
                 }
                 if st.approach.flare && height < st.approach.retard_height && !st.approach.retard {
                     st.approach.retard = true;
@@ -544,7 +608,8 @@ impl Fcs {
                         v_dot_ff: 0.0,
                         v_dot,
                         gamma_override,
-                        k_throttle: self.params.weight_to_thrust / nav::density_ratio(s.h.max(0.0)).powf(0.75),
+                        k_throttle: self.params.weight_to_thrust
+                            / nav::density_ratio(s.h.max(0.0)).powf(0.75),
                     },
                     dt,
                 );
@@ -560,7 +625,11 @@ impl Fcs {
                     let w = (a.t_flare / 1.5).min(1.0);
                     let gamma_c = (1.0 - w) * a.gamma_engage + w * gamma_flare;
                     let corr = a.flare_pi.step(gamma_c - gamma, 0.0, dt);
-                    theta_c = Some(clamp(a.theta_engage + (gamma_c - a.gamma_engage) + corr, -2.0 * DEG, 10.0 * DEG));
+                    theta_c = Some(clamp(
+                        a.theta_engage + (gamma_c - a.gamma_engage) + corr,
+                        -2.0 * DEG,
+                        10.0 * DEG,
+                    ));
                     g.gamma_cmd = gamma_c;
                     if a.retard {
                         throttle = a.retard_ramp.step(0.0, dt);
@@ -626,11 +695,20 @@ impl Fcs {
             let rate = clamp(0.2 * cmd.elevator, -0.3 * DEG, 0.3 * DEG);
             cmd.stabilizer = clamp(st.cmd.stabilizer + rate * dt, -13.5 * DEG, 4.0 * DEG);
         } else if state.on_ground() || state == FlightState::TO && !st.sm.airborne {
-            cmd.stabilizer = RateLimiter { rise: 0.5 * DEG, fall: 0.5 * DEG, y: st.cmd.stabilizer }.step(0.0, dt);
+            cmd.stabilizer = RateLimiter {
+                rise: 0.5 * DEG,
+                fall: 0.5 * DEG,
+                y: st.cmd.stabilizer,
+            }
+            .step(0.0, dt);
         }
 
         // Lateral.
-        let r_turn = if v > 30.0 { G0 * s.phi.sin() * s.theta.cos() / v } else { 0.0 };
+        let r_turn = if v > 30.0 {
+            G0 * s.phi.sin() * s.theta.cos() / v
+        } else {
+            0.0
+        };
         if in_air_lateral {
             if state != FlightState::AP {
                 let l = (v * 20.0).max(1000.0);
@@ -673,6 +751,5 @@ impl Fcs {
         st.prev_state = state;
         st.cmd = cmd;
         st.guidance = g;
-        let _ = PhaseKind::Landing;
     }
 }

@@ -182,7 +182,15 @@ impl_snapshot!(Pi { integ, y });
 impl Pi {
     /// A PI controller with gains and limits.
     pub fn new(kp: f64, ki: f64, min: f64, max: f64) -> Self {
-        Self { kp, ki, min, max, band: f64::INFINITY, integ: 0.0, y: 0.0 }
+        Self {
+            kp,
+            ki,
+            min,
+            max,
+            band: f64::INFINITY,
+            integ: 0.0,
+            y: 0.0,
+        }
     }
     /// Initialise so that the output equals `y0` with zero error (bumpless engage).
     pub fn reset(&mut self, y0: f64) {

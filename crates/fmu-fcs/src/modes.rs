@@ -7,7 +7,7 @@
 //! A320-class figures of aircraft-data.md §6 and physics.md §7, §10.
 #![forbid(unsafe_code)]
 
-use crate::filters::{clamp, wrap_pi, FirstOrder, Pi, RateLimiter};
+use crate::filters::{FirstOrder, Pi, RateLimiter, clamp, wrap_pi};
 use crate::units::{DEG, FT, KT};
 use snapshot::impl_snapshot;
 
@@ -30,7 +30,11 @@ pub struct GroundTrack {
 
 impl Default for GroundTrack {
     fn default() -> Self {
-        Self { k_nws: 2.0, k_rud: 2.0, k_r: 1.0 }
+        Self {
+            k_nws: 2.0,
+            k_rud: 2.0,
+            k_r: 1.0,
+        }
     }
 }
 
@@ -42,10 +46,18 @@ impl GroundTrack {
         let psi_d = chi - (y / l).atan();
         let e = wrap_pi(psi_d - psi);
         // Speed-variable authority and gain of the nose wheel.
-        let max_nws = if v < 5.0 { 70.0 * DEG } else { (70.0 * DEG * 5.0 / v).max(6.0 * DEG) };
+        let max_nws = if v < 5.0 {
+            70.0 * DEG
+        } else {
+            (70.0 * DEG * 5.0 / v).max(6.0 * DEG)
+        };
         let k_nws = self.k_nws * clamp(15.0 / v.max(15.0), 0.25, 1.0);
         let steer = clamp(k_nws * e - self.k_r * r, -max_nws, max_nws);
-        let rudder = clamp(k * (-self.k_rud * e + self.k_r * r), -30.0 * DEG, 30.0 * DEG);
+        let rudder = clamp(
+            k * (-self.k_rud * e + self.k_r * r),
+            -30.0 * DEG,
+            30.0 * DEG,
+        );
         (steer, rudder)
     }
 }
@@ -60,7 +72,9 @@ impl_snapshot!(TaxiSpeed { thr });
 
 impl Default for TaxiSpeed {
     fn default() -> Self {
-        Self { thr: Pi::new(0.04, 0.01, 0.0, 0.35) }
+        Self {
+            thr: Pi::new(0.04, 0.01, 0.0, 0.35),
+        }
     }
 }
 
@@ -70,7 +84,14 @@ impl TaxiSpeed {
         let e = v_c - v;
         if v_c < 0.2 {
             self.thr.reset(0.0);
-            return (0.0, if v < 0.5 { 1.0 } else { clamp(0.3 + 0.2 * v, 0.0, 1.0) });
+            return (
+                0.0,
+                if v < 0.5 {
+                    1.0
+                } else {
+                    clamp(0.3 + 0.2 * v, 0.0, 1.0)
+                },
+            );
         }
         let thr = self.thr.step(e, 0.0, dt);
         let brake = clamp(-0.3 * (e + 1.0), 0.0, 1.0);
@@ -124,7 +145,15 @@ pub struct Takeoff {
     /// Filtered reverser command.
     pub rto_reverse: FirstOrder,
 }
-impl_snapshot!(Takeoff { phase, theta_cmd, thr, srs, rto_brake, rto_speed, rto_reverse });
+impl_snapshot!(Takeoff {
+    phase,
+    theta_cmd,
+    thr,
+    srs,
+    rto_brake,
+    rto_speed,
+    rto_reverse
+});
 
 impl Default for Takeoff {
     fn default() -> Self {
@@ -183,7 +212,14 @@ impl Takeoff {
                 let brake = self.rto_brake.step(1.0, dt);
                 let rev = self.rto_reverse.step(if gs > 10.0 { 1.0 } else { 0.0 }, dt);
                 self.thr.reset(0.0);
-                TakeoffDemand { throttle: 0.0, reverse: rev, brake, theta_c: None, spoiler: 40.0 * DEG, v_c }
+                TakeoffDemand {
+                    throttle: 0.0,
+                    reverse: rev,
+                    brake,
+                    theta_c: None,
+                    spoiler: 40.0 * DEG,
+                    v_c,
+                }
             }
             TakeoffPhase::Roll => {
                 let thr = self.thr.step(1.0, dt);
@@ -191,7 +227,13 @@ impl Takeoff {
                 if cas >= self.vr {
                     self.phase = TakeoffPhase::Rotate;
                 }
-                TakeoffDemand { throttle: thr, brake: 0.0, theta_c: None, v_c: self.v2 + 10.0 * KT, ..Default::default() }
+                TakeoffDemand {
+                    throttle: thr,
+                    brake: 0.0,
+                    theta_c: None,
+                    v_c: self.v2 + 10.0 * KT,
+                    ..Default::default()
+                }
             }
             TakeoffPhase::Rotate | TakeoffPhase::ClimbOut => {
                 let thr = self.thr.step(1.0, dt);
@@ -208,7 +250,13 @@ impl Takeoff {
                     let t = self.srs.step(v_c - cas, 0.0, dt);
                     self.theta_cmd.step(t, dt)
                 };
-                TakeoffDemand { throttle: thr, brake: 0.0, theta_c: Some(theta_c), v_c, ..Default::default() }
+                TakeoffDemand {
+                    throttle: thr,
+                    brake: 0.0,
+                    theta_c: Some(theta_c),
+                    v_c,
+                    ..Default::default()
+                }
             }
         }
     }
@@ -302,7 +350,11 @@ impl Approach {
 
     /// Glide-slope path command (rad): `γc = −θgs − d_v/(V·T)`, T = 8 s, limited.
     pub fn glide_gamma(glide: f64, d_v: f64, v: f64) -> f64 {
-        clamp(-glide - d_v / (v.max(30.0) * 8.0), -glide - 3.0 * DEG, -glide + 3.0 * DEG)
+        clamp(
+            -glide - d_v / (v.max(30.0) * 8.0),
+            -glide - 3.0 * DEG,
+            -glide + 3.0 * DEG,
+        )
     }
 }
 
@@ -324,7 +376,13 @@ pub struct Landing {
     /// Throttle used in reverse.
     pub reverse_throttle: f64,
 }
-impl_snapshot!(Landing { t_td, theta_cmd, nose_down, brake, reverse });
+impl_snapshot!(Landing {
+    t_td,
+    theta_cmd,
+    nose_down,
+    brake,
+    reverse
+});
 
 impl Default for Landing {
     fn default() -> Self {
@@ -386,7 +444,11 @@ impl Landing {
             0.0
         };
         LandingDemand {
-            throttle: if self.reverse { self.reverse_throttle } else { 0.0 },
+            throttle: if self.reverse {
+                self.reverse_throttle
+            } else {
+                0.0
+            },
             reverse: if self.reverse { 1.0 } else { 0.0 },
             brake,
             theta_c: if self.nose_down { None } else { Some(theta_c) },
@@ -421,7 +483,11 @@ mod tests {
         t.reject(60.0);
         let d = t.step(60.0, 60.0, 0.0, true, 0.02);
         assert_eq!(d.throttle, 0.0);
-        assert!(d.brake > 0.0 && d.brake < 0.1, "brakes are filtered: {}", d.brake);
+        assert!(
+            d.brake > 0.0 && d.brake < 0.1,
+            "brakes are filtered: {}",
+            d.brake
+        );
         let mut last = d;
         for _ in 0..250 {
             last = t.step(40.0, 40.0, 0.0, true, 0.02);
@@ -432,8 +498,8 @@ mod tests {
     #[test]
     fn ground_track_steers_back_to_centreline() {
         let g = GroundTrack::default();
-        // 5 m right of the centreline, heading along it: steer left, rudder TE right (negative N? no: left turn needs
-        // negative N → positive rudder).
+        // 5 m right of the centreline, heading along it: steer left; a left turn needs a
+        // negative yawing moment, i.e. positive (trailing edge left) rudder.
         let (steer, rud) = g.step(5.0, 0.0, 0.0, 0.0, 10.0, 1.0);
         assert!(steer < 0.0);
         assert!(rud > 0.0);

@@ -8,7 +8,6 @@
 //! north, clockwise.
 #![forbid(unsafe_code)]
 
-
 /// Mean Earth radius (m) used by the great-circle formulas (`environment::wgs84::R_MEAN`).
 pub const EARTH_RADIUS: f64 = environment::wgs84::R_MEAN;
 
@@ -46,10 +45,14 @@ pub fn course(a: LatLon, b: LatLon) -> f64 {
 pub fn direct(a: LatLon, crs: f64, dist: f64) -> (LatLon, f64) {
     let d = dist / EARTH_RADIUS;
     let (lat2, lon2) = environment::geodesy::gc_direct(a.lat, a.lon, crs, dist);
-    let b = LatLon { lat: lat2, lon: lon2 };
+    let b = LatLon {
+        lat: lat2,
+        lon: lon2,
+    };
     // Arrival course from Clairaut's relation (cosφ2·sinθ2 = cosφ1·sinθ1), well
     // conditioned at any distance.
-    let arr = (crs.sin() * a.lat.cos()).atan2(d.cos() * a.lat.cos() * crs.cos() - a.lat.sin() * d.sin());
+    let arr =
+        (crs.sin() * a.lat.cos()).atan2(d.cos() * a.lat.cos() * crs.cos() - a.lat.sin() * d.sin());
     (b, arr)
 }
 

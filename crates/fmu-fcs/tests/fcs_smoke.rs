@@ -1,7 +1,7 @@
 //! Whole-FCS checks with hand-made sensor values: start-up states, rejected take-off
 //! trigger, snapshot round trip.
 
-use fmu_fcs::{mission, Fcs, FcsMode, FcsParams, FlightState, Sensors};
+use fmu_fcs::{Fcs, FcsMode, FcsParams, FlightState, Sensors, mission};
 use snapshot::{Reader, Snapshot};
 use std::path::Path;
 
@@ -43,7 +43,10 @@ fn parked_then_taxi_by_the_clock() {
 
 #[test]
 fn rejected_takeoff_above_decision_speed() {
-    let params = FcsParams { mode: FcsMode::RejectedTakeoff, ..Default::default() };
+    let params = FcsParams {
+        mode: FcsMode::RejectedTakeoff,
+        ..Default::default()
+    };
     let mut f = fcs(params);
     let mut s = at_gate(&f);
     s.gs = 30.0;

@@ -16,7 +16,11 @@ fn nvec(lat: f64, lon: f64) -> V3 {
     [lat.cos() * lon.cos(), lat.cos() * lon.sin(), lat.sin()]
 }
 fn cross(a: V3, b: V3) -> V3 {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 fn dot(a: V3, b: V3) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
@@ -66,7 +70,11 @@ fn departure_point_matches_independent_direct_formula() {
     let thr = nvec(rw.lat, rw.lon);
     let (td, dir_td) = direct_nvec(thr, rw.heading, rw.touchdown_distance);
     // Total ground distance flown before touchdown, from the plan's segment distances.
-    let landing = tr.segments.iter().position(|s| s.kind == fmu_fcs::mission::PhaseKind::Landing).unwrap();
+    let landing = tr
+        .segments
+        .iter()
+        .position(|s| s.kind == fmu_fcs::mission::PhaseKind::Landing)
+        .unwrap();
     let total: f64 = tr.segments[..landing].iter().map(|s| s.distance).sum();
     // One great circle back from the touchdown point (direction turned by 180°).
     let back = scale(dir_td, -1.0);
@@ -75,7 +83,11 @@ fn departure_point_matches_independent_direct_formula() {
     let dep_course = course_of(dep, scale(dir_dep_back, -1.0));
     let got = nvec(tr.departure.lat, tr.departure.lon);
     let err = dist(dep, got);
-    let dcrs = (dep_course - tr.departure_course).sin().asin().abs().to_degrees();
+    let dcrs = (dep_course - tr.departure_course)
+        .sin()
+        .asin()
+        .abs()
+        .to_degrees();
     println!(
         "departure {:.6} N {:.6} E, course {:.3}°, track length {:.1} km; independent check: {:.3} m, {:.2e}°",
         tr.departure.lat.to_degrees(),
@@ -99,20 +111,33 @@ fn departure_point_matches_independent_direct_formula() {
 fn segment_distances_and_times_follow_the_table() {
     let tr = city_pair();
     // Transition times are the cumulative durations of Table 1.
-    let durations = [900.0, 900.0, 60.0, 180.0, 1020.0, 2700.0, 1320.0, 120.0, 60.0, 480.0];
+    let durations = [
+        900.0, 900.0, 60.0, 180.0, 1020.0, 2700.0, 1320.0, 120.0, 60.0, 480.0,
+    ];
     let mut t = 0.0;
     for (s, d) in tr.segments.iter().zip(durations) {
         assert!((s.start.time - t).abs() < 1e-9);
         t += d;
     }
-    assert_eq!(tr.touchdown_time, 900.0 + 900.0 + 60.0 + 180.0 + 1020.0 + 2700.0 + 1320.0 + 120.0);
+    assert_eq!(
+        tr.touchdown_time,
+        900.0 + 900.0 + 60.0 + 180.0 + 1020.0 + 2700.0 + 1320.0 + 120.0
+    );
     // Cruise at M0.78, FL390 for 2700 s: distance ≈ V·t minus the blends.
     let a = 295.07; // ISA speed of sound above 11 km
     let cruise = &tr.segments[5];
     let v_mean = 0.5 * (0.6 + 0.78) * a;
-    assert!((cruise.distance - v_mean * 2700.0).abs() / (v_mean * 2700.0) < 0.01, "{}", cruise.distance);
+    assert!(
+        (cruise.distance - v_mean * 2700.0).abs() / (v_mean * 2700.0) < 0.01,
+        "{}",
+        cruise.distance
+    );
     // Ramp-up does not move; the plan's speeds respect the acceleration limit.
-    assert!(tr.segments[0].distance.abs() < 0.01, "{}", tr.segments[0].distance);
+    assert!(
+        tr.segments[0].distance.abs() < 0.01,
+        "{}",
+        tr.segments[0].distance
+    );
     assert!(tr.infeasible.is_empty(), "{:?}", tr.infeasible);
     // Commands are continuous: no jumps larger than the limits allow at 50 Hz.
     let dt = 0.02;
@@ -120,8 +145,14 @@ fn segment_distances_and_times_follow_the_table() {
     let mut t = dt;
     while t < tr.end_time {
         let r = tr.reference(t, 0.0);
-        assert!((r.h_dot - prev.h_dot).abs() <= 0.5 * dt + 1e-6, "vertical acceleration at t = {t}");
-        assert!((r.v - prev.v).abs() <= 1.5 * dt + 1e-6, "longitudinal acceleration at t = {t}");
+        assert!(
+            (r.h_dot - prev.h_dot).abs() <= 0.5 * dt + 1e-6,
+            "vertical acceleration at t = {t}"
+        );
+        assert!(
+            (r.v - prev.v).abs() <= 1.5 * dt + 1e-6,
+            "longitudinal acceleration at t = {t}"
+        );
         prev = r;
         t += dt;
     }

@@ -12,6 +12,8 @@
 //!
 //! Anti-skid is inactive below `min_speed` (A320 anti-skid deactivates at about 20 kt [R]; default 10 m/s).
 
+#![forbid(unsafe_code)]
+
 use snapshot::impl_snapshot;
 
 /// Anti-skid model.

@@ -46,6 +46,8 @@
 //! Unknown keys are rejected. Every error names the file, the line and the field, e.g.
 //! `gear.toml:27: field `stroke`: must be > 0 (got -0.4)`.
 
+#![forbid(unsafe_code)]
+
 use crate::brake::BrakeParams;
 use crate::math::V3;
 use crate::steering::SteeringParams;
@@ -257,16 +259,25 @@ impl Ctx<'_> {
         self.range(v, field, 0.0, true, f64::INFINITY)
     }
 
-    fn need<'b>(&self, v: &'b Option<S>, at: usize, field: &str, model: &str) -> Result<&'b S, GearDataError> {
-        v.as_ref().ok_or_else(|| {
-            self.err(at, field, format!("required by strut model \"{model}\""))
-        })
+    fn need<'b>(
+        &self,
+        v: &'b Option<S>,
+        at: usize,
+        field: &str,
+        model: &str,
+    ) -> Result<&'b S, GearDataError> {
+        v.as_ref()
+            .ok_or_else(|| self.err(at, field, format!("required by strut model \"{model}\"")))
     }
 
     fn leg(&self, name: &str, raw: &RawLeg) -> Result<LegData, GearDataError> {
         let p = *raw.position.get_ref();
         if p.iter().any(|x| !x.is_finite()) {
-            return Err(self.err(raw.position.span().start, &format!("{name}.position"), "must be finite"));
+            return Err(self.err(
+                raw.position.span().start,
+                &format!("{name}.position"),
+                "must be finite",
+            ));
         }
         let st = &raw.strut;
         let f = |k: &str| format!("{name}.strut.{k}");
@@ -275,7 +286,10 @@ impl Ctx<'_> {
         let model = match st.model.get_ref().as_str() {
             "oleo" => {
                 let m = "oleo";
-                let load = self.pos(self.need(&st.static_load, at, &f("static_load"), m)?, &f("static_load"))?;
+                let load = self.pos(
+                    self.need(&st.static_load, at, &f("static_load"), m)?,
+                    &f("static_load"),
+                )?;
                 let ss = self.need(&st.static_stroke, at, &f("static_stroke"), m)?;
                 let s_static = self.range(ss, &f("static_stroke"), 0.0, false, stroke)?;
                 let ratio = self.range(
@@ -287,9 +301,18 @@ impl Ctx<'_> {
                 )?;
                 let pi = self.need(&st.polytropic_index, at, &f("polytropic_index"), m)?;
                 let n = self.range(pi, &f("polytropic_index"), 1.0, true, 1.4)?;
-                let oc = self.nonneg(self.need(&st.orifice_compression, at, &f("orifice_compression"), m)?, &f("orifice_compression"))?;
-                let or = self.nonneg(self.need(&st.orifice_rebound, at, &f("orifice_rebound"), m)?, &f("orifice_rebound"))?;
-                let ld = self.nonneg(self.need(&st.linear_damping, at, &f("linear_damping"), m)?, &f("linear_damping"))?;
+                let oc = self.nonneg(
+                    self.need(&st.orifice_compression, at, &f("orifice_compression"), m)?,
+                    &f("orifice_compression"),
+                )?;
+                let or = self.nonneg(
+                    self.need(&st.orifice_rebound, at, &f("orifice_rebound"), m)?,
+                    &f("orifice_rebound"),
+                )?;
+                let ld = self.nonneg(
+                    self.need(&st.linear_damping, at, &f("linear_damping"), m)?,
+                    &f("linear_damping"),
+                )?;
                 let model = StrutModel::oleo_from_static(load, s_static, ratio, n, oc, or, ld);
                 if let StrutModel::Oleo { air_length, .. } = model
                     && air_length <= stroke * 1.01
@@ -308,12 +331,22 @@ impl Ctx<'_> {
                 let m = "linear";
                 StrutModel::Linear {
                     spring: self.pos(self.need(&st.spring, at, &f("spring"), m)?, &f("spring"))?,
-                    damping_compression: self.nonneg(self.need(&st.damping_compression, at, &f("damping_compression"), m)?, &f("damping_compression"))?,
-                    damping_rebound: self.nonneg(self.need(&st.damping_rebound, at, &f("damping_rebound"), m)?, &f("damping_rebound"))?,
+                    damping_compression: self.nonneg(
+                        self.need(&st.damping_compression, at, &f("damping_compression"), m)?,
+                        &f("damping_compression"),
+                    )?,
+                    damping_rebound: self.nonneg(
+                        self.need(&st.damping_rebound, at, &f("damping_rebound"), m)?,
+                        &f("damping_rebound"),
+                    )?,
                 }
             }
             other => {
-                return Err(self.err(at, &f("model"), format!("unknown strut model \"{other}\" (use \"oleo\" or \"linear\")")));
+                return Err(self.err(
+                    at,
+                    &f("model"),
+                    format!("unknown strut model \"{other}\" (use \"oleo\" or \"linear\")"),
+                ));
             }
         };
         let strut = StrutParams {
@@ -338,7 +371,13 @@ impl Ctx<'_> {
             wheel_inertia: self.pos(&t.wheel_inertia, &g("wheel_inertia"))?,
             relaxation_x: self.pos(&t.relaxation_x, &g("relaxation_x"))?,
             relaxation_y: self.pos(&t.relaxation_y, &g("relaxation_y"))?,
-            patch_damping_ratio: self.range(&t.patch_damping_ratio, &g("patch_damping_ratio"), 0.0, true, 2.0)?,
+            patch_damping_ratio: self.range(
+                &t.patch_damping_ratio,
+                &g("patch_damping_ratio"),
+                0.0,
+                true,
+                2.0,
+            )?,
         };
         let brake = match &raw.brake {
             None => None,
@@ -347,7 +386,8 @@ impl Ctx<'_> {
                 Some(BrakeParams {
                     max_torque: self.nonneg(&b.max_torque, &h("max_torque"))?,
                     time_constant: self.nonneg(&b.time_constant, &h("time_constant"))?,
-                    antiskid_min_speed: self.nonneg(&b.antiskid_min_speed, &h("antiskid_min_speed"))?,
+                    antiskid_min_speed: self
+                        .nonneg(&b.antiskid_min_speed, &h("antiskid_min_speed"))?,
                 })
             }
         };
@@ -356,7 +396,13 @@ impl Ctx<'_> {
             Some(s) => {
                 let h = |k: &str| format!("{name}.steering.{k}");
                 Some(SteeringParams {
-                    max_angle: self.range(&s.max_angle, &h("max_angle"), 0.0, true, std::f64::consts::PI / 2.0)?,
+                    max_angle: self.range(
+                        &s.max_angle,
+                        &h("max_angle"),
+                        0.0,
+                        true,
+                        std::f64::consts::PI / 2.0,
+                    )?,
                     max_rate: self.pos(&s.max_rate, &h("max_rate"))?,
                 })
             }
@@ -374,7 +420,9 @@ impl Ctx<'_> {
 /// The key on the line containing `offset` (text before `=`), used to name the field of a syntax or
 /// type error.
 fn key_at(text: &str, offset: usize) -> Option<String> {
-    let start = text[..offset.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+    let start = text[..offset.min(text.len())]
+        .rfind('\n')
+        .map_or(0, |i| i + 1);
     let line = text[start..].lines().next()?;
     let (k, _) = line.split_once('=')?;
     let k = k.trim();
@@ -396,7 +444,11 @@ impl GearData {
                 .unwrap_or_else(|| "?".to_string());
             GearDataError {
                 file: file.to_string(),
-                line: if e.span().is_some() { ctx.line_of(offset) } else { 0 },
+                line: if e.span().is_some() {
+                    ctx.line_of(offset)
+                } else {
+                    0
+                },
                 field,
                 message: msg,
             }
@@ -405,7 +457,10 @@ impl GearData {
             return Err(ctx.err(
                 raw.format.span().start,
                 "format",
-                format!("unsupported format \"{}\" (expected \"gear-v1\")", raw.format.get_ref()),
+                format!(
+                    "unsupported format \"{}\" (expected \"gear-v1\")",
+                    raw.format.get_ref()
+                ),
             ));
         }
         let c = &raw.common;
@@ -464,7 +519,11 @@ mod tests {
     }
 
     fn line_of(pat: &str) -> usize {
-        A320_GEAR_TOML.lines().position(|l| l.contains(pat)).unwrap() + 1
+        A320_GEAR_TOML
+            .lines()
+            .position(|l| l.contains(pat))
+            .unwrap()
+            + 1
     }
 
     #[test]
@@ -480,7 +539,10 @@ mod tests {
         assert_eq!(e.field, "radius");
 
         let e = broken("wheel_inertia = 3.0", "wheel_inertya = 3.0");
-        assert!(e.field.contains("wheel_inertya") || e.message.contains("wheel_inertya"), "{e}");
+        assert!(
+            e.field.contains("wheel_inertya") || e.message.contains("wheel_inertya"),
+            "{e}"
+        );
         assert!(e.line > 0);
 
         let e = broken("model = \"oleo\"", "model = \"rubber\"");

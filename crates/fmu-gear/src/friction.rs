@@ -14,6 +14,8 @@
 //! against brake + rolling-resistance torque) and the [`Mode`] type that is also used to report the
 //! state of the tyre contact patch (see [`crate::tyre::ContactPatch`]).
 
+#![forbid(unsafe_code)]
+
 /// Velocity below which a sliding element is considered to have stopped (physics.md §5.4: v_small ≈ 1e-3).
 pub const V_SMALL: f64 = 1e-3;
 
@@ -141,7 +143,11 @@ impl CoulombLock {
                 }
             }
             _ => {
-                let dir = if self.mode == Mode::Forward { 1.0 } else { -1.0 };
+                let dir = if self.mode == Mode::Forward {
+                    1.0
+                } else {
+                    -1.0
+                };
                 let f = dir * f_slide;
                 let v1 = advance(f);
                 if v1 * dir <= 0.0 {
@@ -158,7 +164,11 @@ impl CoulombLock {
                     }
                     // Reversal (drive larger than the limit in the other direction).
                     let d = f_req.signum();
-                    self.mode = if d > 0.0 { Mode::Forward } else { Mode::Backward };
+                    self.mode = if d > 0.0 {
+                        Mode::Forward
+                    } else {
+                        Mode::Backward
+                    };
                     let f = d * f_slide;
                     return LockStep {
                         v: advance(f),

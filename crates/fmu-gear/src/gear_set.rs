@@ -19,6 +19,8 @@
 //! and the patch modes, which are damped relative to the supported mass); see the crate README for the
 //! step-size study.
 
+#![forbid(unsafe_code)]
+
 use crate::brake::{AntiSkid, Brake};
 use crate::data::{GearData, LegData};
 use crate::friction::Mode;
@@ -288,7 +290,7 @@ impl GearSet {
     /// Advance by the communication step `dt` (s) with the inputs at the start of the step; returns the
     /// outputs at the end of the step. No allocation.
     pub fn step(&mut self, inputs: &GearInputs, dt: f64) -> &GearOutputs {
-        if !(dt > 0.0) || !dt.is_finite() {
+        if !dt.is_finite() || dt <= 0.0 || dt.is_nan() {
             return &self.out;
         }
         let substep = self.data.common.substep;
@@ -396,9 +398,9 @@ impl GearSet {
         let mu_max = runway.mu_max(speed, t.pressure);
         let re = t.rolling_radius(defl);
         let brake_torque = match &d.brake {
-            Some(bp) => leg
-                .brake
-                .step(bp, anti_skid, brake_cmd, speed, prev_slip, mu_max, fz, re, h),
+            Some(bp) => leg.brake.step(
+                bp, anti_skid, brake_cmd, speed, prev_slip, mu_max, fz, re, h,
+            ),
             None => 0.0,
         };
         let drag = n_t * runway.displacement_drag(speed, t.width, t.pressure);
@@ -417,10 +419,7 @@ impl GearSet {
             },
             h,
         );
-        let f_r = add(
-            add(scale(ex, po.f_x), scale(ey, po.f_y)),
-            [0.0, 0.0, -fz],
-        );
+        let f_r = add(add(scale(ex, po.f_x), scale(ey, po.f_y)), [0.0, 0.0, -fz]);
         let wow = leg
             .wow
             .update(fz > cm.wow_threshold, cm.wow_on_delay, cm.wow_off_delay, h);

@@ -12,12 +12,15 @@
 //! CG in body axes and the per-gear outputs. The gear integrates its stiff internal states with its own
 //! sub-step and extrapolates the kinematics over the communication step (see the crate README).
 //!
-//! No FMI here; every run-time state implements [`snapshot::Snapshot`].
+//! The physics modules know nothing of FMI; [`fmu`] and [`variables`] wrap them as the `LandingGear`
+//! FMU (FMI 2.0 co-simulation). Every run-time state implements [`snapshot::Snapshot`].
 
-#![forbid(unsafe_code)]
+// `#![forbid(unsafe_code)]` is set in every physics module; the crate root hosts the FFI macro
+// expansion of `build_fmu::export_fmu!`, which needs an allow.
 
 pub mod brake;
 pub mod data;
+pub mod fmu;
 pub mod friction;
 pub mod gear_set;
 pub mod math;
@@ -25,8 +28,11 @@ pub mod runway_condition;
 pub mod steering;
 pub mod strut;
 pub mod tyre;
+pub mod variables;
 
 pub use brake::AntiSkid;
 pub use data::{GearData, GearDataError};
 pub use gear_set::{GearInputs, GearOutputs, GearSet, Kinematics, LegOutputs};
 pub use runway_condition::{RunwayCondition, Surface};
+
+build_fmu::export_fmu!(fmu::LandingGear);

@@ -1,5 +1,7 @@
 //! Small fixed-size vector and rotation helpers (no allocation, no dependencies).
 
+#![forbid(unsafe_code)]
+
 /// A 3-vector `[x, y, z]`.
 pub type V3 = [f64; 3];
 

@@ -17,6 +17,8 @@
 //!   ρ = 1000 (water), 850 (slush), 200 kg/m³ (dry snow) (physics.md §5.5 [K form, R values]), reduced
 //!   linearly from 1 at V_P to 0 at 1.5·V_P [E].
 
+#![forbid(unsafe_code)]
+
 use crate::tyre::LongitudinalShape;
 
 /// Knots to m/s (1 kt = 1852 m / 3600 s, exact).

@@ -4,6 +4,8 @@
 //! command at the rate limit (a first-order servo with a high bandwidth would change nothing at the
 //! communication step; the rate limit dominates).
 
+#![forbid(unsafe_code)]
+
 use snapshot::impl_snapshot;
 
 /// Steering parameters.

@@ -15,6 +15,8 @@
 //!
 //! End stops at `s < 0` and `s > stroke`: stiff penalty spring and damper (physics.md §5.1: 1e8 N/m).
 
+#![forbid(unsafe_code)]
+
 use snapshot::impl_snapshot;
 
 /// Strut force law.

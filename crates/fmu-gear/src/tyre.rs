@@ -18,6 +18,8 @@
 //! The wheel spin ω against brake and rolling-resistance torque is a [`CoulombLock`] (stuck = wheel
 //! locked to the brake), advanced together with the longitudinal deflection by a linearly implicit step.
 
+#![forbid(unsafe_code)]
+
 use crate::friction::{CoulombLock, Mode, limit_circle};
 use snapshot::impl_snapshot;
 

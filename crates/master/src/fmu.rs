@@ -921,13 +921,19 @@ impl Instance {
         self.status("fmi2Reset", raw)
     }
 
-    /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint)`. Errors carry time `t`.
+    /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint)`. Errors carry time `t`; errors of
+    /// later calls carry `t + h` once the step succeeded.
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64, no_set_prior: bool) -> Result<Status, FmiError> {
         self.time = Some(t);
         // SAFETY: plain values.
         let raw = unsafe { (self.api().do_step)(self.c(), t, h, i32::from(no_set_prior)) };
-        self.status("fmi2DoStep", raw)
+        let status = self.status("fmi2DoStep", raw)?;
+        if status == Status::Ok || status == Status::Warning {
+            // Later calls happen at the new communication point.
+            self.time = Some(t + h);
+        }
+        Ok(status)
     }
 
     /// `fmi2CancelStep`.

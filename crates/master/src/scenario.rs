@@ -96,7 +96,8 @@ pub struct FmuSpec {
     pub name: String,
     /// The path as written.
     pub path: PathBuf,
-    /// Candidate locations, in the order tried (scenario directory, then workspace root).
+    /// Candidate locations, in the order tried: the scenario's directory, the workspace root,
+    /// and for paths starting with `target/` also `$CARGO_TARGET_DIR/...`.
     pub candidates: Vec<PathBuf>,
     /// `[fmu.parameters]`, in file order of keys (sorted by name).
     pub parameters: Vec<Located<(String, ParamValue)>>,
@@ -389,6 +390,12 @@ impl Scenario {
                 candidates.push(base_dir.join(&written));
                 if let Some(ws) = &workspace {
                     candidates.push(ws.join(&written));
+                }
+                // Build products: `target/...` also under a relocated Cargo target directory.
+                if let (Ok(rest), Some(target)) =
+                    (written.strip_prefix("target"), std::env::var_os("CARGO_TARGET_DIR"))
+                {
+                    candidates.push(PathBuf::from(target).join(rest));
                 }
             }
             let mut parameters = Vec::new();

@@ -630,7 +630,7 @@ impl Simulation {
         let stop_time = self.scenario.stop_time;
         let tol = self.scenario.tolerance;
         let at = |mut e: FmiError, t: f64| {
-            e.time.get_or_insert(t);
+            e.time = Some(t);
             Error::Fmi(e)
         };
 
