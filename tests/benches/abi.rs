@@ -3,6 +3,9 @@
 //! (aim: under 100 ns), and the master's overhead per macro step on two
 //! connected `Gain` instances.
 
+// criterion's macros generate undocumented items.
+#![allow(missing_docs)]
+
 use criterion::{Criterion, criterion_group, criterion_main};
 use master::Fmu;
 use std::hint::black_box;

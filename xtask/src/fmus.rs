@@ -37,5 +37,8 @@ pub fn all() -> Vec<FmuCrate> {
         entry::<oscillator_mass::OscillatorMass>("oscillator-mass", true),
         entry::<oscillator_spring::OscillatorSpring>("oscillator-spring", true),
         entry::<gain::Gain>("gain", true),
+        entry::<fmu_fcs::FlightControl>("fmu-fcs", false),
+        entry::<fmu_gear::fmu::LandingGear>("fmu-gear", false),
+        entry::<fmu_actuators::Actuators>("fmu-actuators", false),
     ]
 }

@@ -3,7 +3,8 @@
 //! - `package [name]`: build and write `target/fmu/<Name>.fmu` for every FMU crate;
 //! - `test`: everything CI runs (cargo tests, packaging, Python importers);
 //! - `run <scenario>`: run a scenario through the co-simulation master;
-//! - `bench`: criterion benchmarks.
+//! - `bench`: criterion benchmarks;
+//! - `docs`: regenerate `docs/variables/<Name>.md` from the variable tables.
 
 mod fmus;
 mod header;
@@ -22,6 +23,7 @@ fn main() -> ExitCode {
     let r = match args.first().map(String::as_str) {
         Some("package") => package::package(args.get(1).map(String::as_str)).map(|_| ()),
         Some("test") => test::test(),
+        Some("docs") => package::write_docs(),
         Some("header") => {
             let out = package::target_dir()
                 .join("include")

@@ -110,3 +110,37 @@ pub fn package(only: Option<&str>) -> Result<Vec<PathBuf>, String> {
     }
     Ok(written)
 }
+
+/// Where the generated variable tables of the product FMUs live in the docs.
+pub fn docs_path(f: &FmuCrate) -> PathBuf {
+    root()
+        .join("docs")
+        .join("variables")
+        .join(format!("{}.md", f.info.model_identifier))
+}
+
+/// `cargo xtask docs`: regenerate `docs/variables/<Name>.md` for every product FMU.
+pub fn write_docs() -> Result<(), String> {
+    for f in crate::fmus::all().into_iter().filter(|f| !f.example) {
+        let p = docs_path(&f);
+        std::fs::create_dir_all(p.parent().expect("docs dir")).map_err(|e| e.to_string())?;
+        std::fs::write(&p, (f.docs)()).map_err(|e| format!("{}: {e}", p.display()))?;
+        println!("wrote {}", p.display());
+    }
+    Ok(())
+}
+
+/// Fail when a committed variable table differs from the generated one.
+pub fn check_docs() -> Result<(), String> {
+    for f in crate::fmus::all().into_iter().filter(|f| !f.example) {
+        let p = docs_path(&f);
+        let have = std::fs::read_to_string(&p).unwrap_or_default();
+        if have != (f.docs)() {
+            return Err(format!(
+                "{} is out of date: run `cargo xtask docs` and commit",
+                p.display()
+            ));
+        }
+    }
+    Ok(())
+}

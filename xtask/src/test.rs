@@ -92,6 +92,7 @@ pub fn test() -> Result<(), String> {
     run(Command::new(&cargo)
         .current_dir(root())
         .args(["test", "--workspace", "--release"]))?;
+    crate::package::check_docs()?;
     crate::package::package(None)?;
     let py = venv()?;
     c_header_check(&py)?;

@@ -70,13 +70,11 @@ impl ModelDescription<'_> {
     fn used_units(&self) -> Vec<&'static UnitDef> {
         let mut v: Vec<&'static UnitDef> = Vec::new();
         for var in self.variables {
-            if let Some(u) = var.unit {
-                if let Some(d) = units::find(u) {
-                    if !v.iter().any(|x| x.name == d.name) {
+            if let Some(u) = var.unit
+                && let Some(d) = units::find(u)
+                    && !v.iter().any(|x| x.name == d.name) {
                         v.push(d);
                     }
-                }
-            }
         }
         v.sort_by(|a, b| a.name.cmp(b.name));
         v

@@ -245,10 +245,10 @@ impl<M: CoSimModel> Instance<M> {
 
     /// Panic if the test hook asks for a panic in this function.
     pub(crate) fn maybe_inject_panic(&self, function: &str) {
-        if let Some(f) = &self.inject_panic {
-            if f == function {
-                panic!("injected test panic in {function} (BUILD_FMU_INJECT_PANIC)");
-            }
+        if let Some(f) = &self.inject_panic
+            && f == function
+        {
+            panic!("injected test panic in {function} (BUILD_FMU_INJECT_PANIC)");
         }
     }
 
@@ -261,7 +261,8 @@ impl<M: CoSimModel> Instance<M> {
             "logStatusWarning" => CAT_WARNING,
             _ => 0,
         };
-        if !always && !(self.logging_on && self.categories & cat_bit != 0) {
+        let enabled = self.logging_on && self.categories & cat_bit != 0;
+        if !(always || enabled) {
             return;
         }
         if self.logger.is_none() {
@@ -327,13 +328,13 @@ impl<M: CoSimModel> Instance<M> {
                 &format!("start time {start} is not finite"),
             );
         }
-        if let Some(s) = stop {
-            if !(s >= start) {
-                return self.error(
-                    "fmi2SetupExperiment",
-                    &format!("stop time {s} is before start time {start}"),
-                );
-            }
+        if let Some(s) = stop
+            && (s.is_nan() || s < start)
+        {
+            return self.error(
+                "fmi2SetupExperiment",
+                &format!("stop time {s} is before start time {start}"),
+            );
         }
         self.core.start_time = start;
         self.core.time = start;
@@ -606,7 +607,7 @@ impl<M: CoSimModel> Instance<M> {
     pub fn do_step(&mut self, t: f64, h: f64) -> Fmi2Status {
         let time = self.core.time;
         let tol = 1e-8 * time.abs().max(1.0);
-        if !(h > 0.0) || !h.is_finite() {
+        if h.is_nan() || h <= 0.0 || !h.is_finite() {
             return self.error(
                 "fmi2DoStep",
                 &format!("communication step size must be > 0, got {h:e}"),
@@ -618,13 +619,13 @@ impl<M: CoSimModel> Instance<M> {
                 &format!("communication point {t:.17e} differs from the instance time {time:.17e}"),
             );
         }
-        if let Some(stop) = self.core.stop_time {
-            if t + h > stop + 1e-8 * stop.abs().max(1.0) {
-                return self.error(
-                    "fmi2DoStep",
-                    &format!("step to {:.17e} goes past the stop time {stop:.17e}", t + h),
-                );
-            }
+        if let Some(stop) = self.core.stop_time
+            && t + h > stop + 1e-8 * stop.abs().max(1.0)
+        {
+            return self.error(
+                "fmi2DoStep",
+                &format!("step to {:.17e} goes past the stop time {stop:.17e}", t + h),
+            );
         }
         self.refresh();
         let r = self.model.do_step(&mut self.values, t, h, &mut self.log);

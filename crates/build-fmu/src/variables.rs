@@ -327,10 +327,10 @@ impl VarSpec {
         self.fix_output_initial()
     }
     const fn fix_output_initial(mut self) -> Self {
-        if matches!(self.causality, Causality::Output | Causality::Local) {
-            if let Some(Initial::Calculated) | None = self.initial {
-                self.initial = Some(Initial::Exact);
-            }
+        if matches!(self.causality, Causality::Output | Causality::Local)
+            && let Some(Initial::Calculated) | None = self.initial
+        {
+            self.initial = Some(Initial::Exact);
         }
         self
     }
@@ -538,27 +538,27 @@ pub fn check_table(table: &[VarSpec]) -> Result<StoreSizes, TableError> {
         if !start_ok {
             return err(v, "start value has the wrong type or is not finite");
         }
-        if let (Some(lo), Some(hi)) = (v.min, v.max) {
-            if !(lo <= hi) {
-                return err(v, "min > max");
-            }
+        if let (Some(lo), Some(hi)) = (v.min, v.max)
+            && (lo.is_nan() || hi.is_nan() || lo > hi)
+        {
+            return err(v, "min > max");
         }
-        if let Start::Real(x) = v.start {
-            if v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi) {
-                return err(v, "start value outside [min, max]");
-            }
+        if let Start::Real(x) = v.start
+            && (v.min.is_some_and(|lo| x < lo) || v.max.is_some_and(|hi| x > hi))
+        {
+            return err(v, "start value outside [min, max]");
         }
         if let Some(u) = v.unit {
             let Some(def) = crate::units::find(u) else {
                 return err(v, &format!("unit `{u}` is not in build_fmu::units::UNITS"));
             };
-            if let Some(d) = v.display_unit {
-                if !def.display.iter().any(|du| du.name == d) {
-                    return err(
-                        v,
-                        &format!("display unit `{d}` is not a display unit of `{u}`"),
-                    );
-                }
+            if let Some(d) = v.display_unit
+                && !def.display.iter().any(|du| du.name == d)
+            {
+                return err(
+                    v,
+                    &format!("display unit `{d}` is not a display unit of `{u}`"),
+                );
             }
         } else if v.display_unit.is_some() {
             return err(v, "display unit without unit");
@@ -613,13 +613,13 @@ pub fn check_enums(table: &[VarSpec], enums: &[EnumType]) -> Result<(), TableErr
                     v.name
                 )));
             };
-            if let Start::Integer(s) = v.start {
-                if !e.items.iter().any(|i| i.value == s) {
-                    return Err(TableError(format!(
-                        "variable `{}`: start {s} is not an item of `{t}`",
-                        v.name
-                    )));
-                }
+            if let Start::Integer(s) = v.start
+                && !e.items.iter().any(|i| i.value == s)
+            {
+                return Err(TableError(format!(
+                    "variable `{}`: start {s} is not an item of `{t}`",
+                    v.name
+                )));
             }
         }
     }

@@ -16,23 +16,29 @@
 //! }
 //! assert!(sys.outputs().surface[Surface::Elevator.index()] > 0.0);
 //! ```
-#![forbid(unsafe_code)]
+// No crate-level `forbid(unsafe_code)`: the export macro's expansion needs an
+// allow. Every module below forbids unsafe code itself.
 
 pub mod ball_screw;
 pub mod config;
 pub mod dual_ema;
 pub mod ema;
 pub mod flexible_aileron;
+pub mod fmu;
 pub mod force_fight;
 pub mod motor;
 pub mod surface_actuator;
 pub mod system;
+pub mod variables;
 #[cfg(test)]
 mod verification;
 
 pub use config::{ActuatorConfig, ConfigError};
 pub use dual_ema::{DualEmaParams, DualEmaSurface, EmaOutputs, FlexOutputs};
+pub use fmu::Actuators;
 pub use force_fight::{ForceFightCase, ForceFightParams};
 pub use system::{
     ActuatorSystem, Inputs, N_SURFACES, Outputs, Surface, SurfaceConfig, SurfaceModel,
 };
+
+build_fmu::export_fmu!(Actuators);

@@ -23,7 +23,11 @@ impl TimeSeries {
     /// An empty series with the given columns and room for `rows` rows.
     pub fn with_capacity(columns: Vec<String>, rows: usize) -> TimeSeries {
         let data = Vec::with_capacity(rows * columns.len());
-        TimeSeries { columns, time: Vec::with_capacity(rows), data }
+        TimeSeries {
+            columns,
+            time: Vec::with_capacity(rows),
+            data,
+        }
     }
 
     /// Number of rows.
@@ -79,7 +83,10 @@ impl CsvWriter {
     /// Creates the file and writes the header.
     pub fn create(path: &Path, columns: &[String]) -> Result<CsvWriter, Error> {
         let file = File::create(path).map_err(io_err(path))?;
-        let mut w = CsvWriter { path: path.to_path_buf(), out: BufWriter::with_capacity(1 << 16, file) };
+        let mut w = CsvWriter {
+            path: path.to_path_buf(),
+            out: BufWriter::with_capacity(1 << 16, file),
+        };
         w.write_header(columns)?;
         Ok(w)
     }
@@ -91,7 +98,9 @@ impl CsvWriter {
             line.push_str(&csv_field(c));
         }
         line.push('\n');
-        self.out.write_all(line.as_bytes()).map_err(io_err(&self.path))
+        self.out
+            .write_all(line.as_bytes())
+            .map_err(io_err(&self.path))
     }
 
     /// Writes one row; no allocation.
@@ -121,7 +130,11 @@ pub fn write_row_to(out: &mut impl Write, time: f64, values: &[f64]) -> std::io:
 
 /// Quotes a CSV field when needed.
 fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n']) { format!("\"{}\"", s.replace('"', "\"\"")) } else { s.to_owned() }
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_owned()
+    }
 }
 
 /// A one-line progress bar on stderr, shown only when stderr is a terminal.
@@ -136,7 +149,13 @@ pub(crate) struct Progress {
 impl Progress {
     pub(crate) fn new(enabled: Option<bool>, label: &str, start: f64, stop: f64) -> Progress {
         let enabled = enabled.unwrap_or_else(|| std::io::stderr().is_terminal());
-        Progress { enabled, last: Instant::now(), label: label.to_owned(), start, span: stop - start }
+        Progress {
+            enabled,
+            last: Instant::now(),
+            label: label.to_owned(),
+            start,
+            span: stop - start,
+        }
     }
 
     #[inline]
@@ -179,7 +198,11 @@ mod tests {
         write_row_to(&mut buf, 0.30000000000000004, &vals).unwrap();
         let line = String::from_utf8(buf).unwrap();
         assert!(line.ends_with('\n'));
-        let parsed: Vec<f64> = line.trim_end().split(',').map(|f| f.parse().unwrap()).collect();
+        let parsed: Vec<f64> = line
+            .trim_end()
+            .split(',')
+            .map(|f| f.parse().unwrap())
+            .collect();
         assert_eq!(parsed[0], 0.30000000000000004);
         assert_eq!(&parsed[1..], &vals);
     }

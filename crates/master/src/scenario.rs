@@ -99,7 +99,7 @@ pub struct FmuSpec {
     /// Candidate locations, in the order tried: the scenario's directory, the workspace root,
     /// and for paths starting with `target/` also `$CARGO_TARGET_DIR/...`.
     pub candidates: Vec<PathBuf>,
-    /// `[fmu.parameters]`, in file order of keys (sorted by name).
+    /// `[fmu.parameters]`, sorted by name.
     pub parameters: Vec<Located<(String, ParamValue)>>,
     /// `logging = true`: instantiate with `loggingOn` and echo the FMU's log to stderr.
     pub logging: bool,
@@ -392,9 +392,10 @@ impl Scenario {
                     candidates.push(ws.join(&written));
                 }
                 // Build products: `target/...` also under a relocated Cargo target directory.
-                if let (Ok(rest), Some(target)) =
-                    (written.strip_prefix("target"), std::env::var_os("CARGO_TARGET_DIR"))
-                {
+                if let (Ok(rest), Some(target)) = (
+                    written.strip_prefix("target"),
+                    std::env::var_os("CARGO_TARGET_DIR"),
+                ) {
                     candidates.push(PathBuf::from(target).join(rest));
                 }
             }
@@ -500,7 +501,7 @@ impl Scenario {
             ));
         }
         if let Some(t) = &raw.tolerance {
-            if !(*t.get_ref() > 0.0) {
+            if t.get_ref().is_nan() || *t.get_ref() <= 0.0 {
                 return Err(scenario_err(
                     lines.at(t.span(), "tolerance"),
                     "tolerance must be positive",
@@ -636,7 +637,7 @@ impl Scenario {
                     None => None,
                     Some(iv) => {
                         let v = *iv.get_ref();
-                        if !(v > 0.0) {
+                        if v.is_nan() || v <= 0.0 {
                             return Err(scenario_err(
                                 lines.at(iv.span(), "output.interval"),
                                 "output interval must be positive",

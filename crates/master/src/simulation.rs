@@ -18,7 +18,9 @@ use serde_json::{Map, Value as Json, json};
 use crate::error::{Error, FmiError, Location, io_err};
 use crate::expr::{CmpOp, Condition, VarRef};
 use crate::fmu::{Fmu, Instance, InstanceOptions, Status, Value};
-use crate::model_description::{Causality, Initial, ModelDescription, ScalarVariable, VarType, Variability};
+use crate::model_description::{
+    Causality, Initial, ModelDescription, ScalarVariable, VarType, Variability,
+};
 use crate::output::{CsvWriter, Progress, TimeSeries};
 use crate::scenario::{Coupling, ParamValue, Scenario, StepPolicy};
 
@@ -122,7 +124,11 @@ pub struct RunError {
 
 impl std::fmt::Display for RunError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "scenario \"{}\" failed: {}", self.report.scenario, self.error)
+        write!(
+            f,
+            "scenario \"{}\" failed: {}",
+            self.report.scenario, self.error
+        )
     }
 }
 
@@ -276,7 +282,14 @@ impl std::fmt::Debug for Simulation {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Simulation")
             .field("scenario", &self.scenario.name)
-            .field("instances", &self.nodes.iter().map(|n| n.name.as_str()).collect::<Vec<_>>())
+            .field(
+                "instances",
+                &self
+                    .nodes
+                    .iter()
+                    .map(|n| n.name.as_str())
+                    .collect::<Vec<_>>(),
+            )
             .finish()
     }
 }
@@ -306,7 +319,11 @@ impl Simulation {
             }
             let fmu = Fmu::load_into(&path, &dir)?;
             if scenario.step.policy == StepPolicy::Variable {
-                let can = fmu.model_description().co_simulation.as_ref().is_some_and(|c| c.can_handle_variable_communication_step_size);
+                let can = fmu
+                    .model_description()
+                    .co_simulation
+                    .as_ref()
+                    .is_some_and(|c| c.can_handle_variable_communication_step_size);
                 if !can {
                     return Err(Error::Invalid {
                         message: format!(
@@ -318,7 +335,11 @@ impl Simulation {
                     });
                 }
             }
-            let options = InstanceOptions { logging_on: spec.logging, echo_log: spec.logging, ..InstanceOptions::default() };
+            let options = InstanceOptions {
+                logging_on: spec.logging,
+                echo_log: spec.logging,
+                ..InstanceOptions::default()
+            };
             let inst = fmu.instantiate_with(&spec.name, &options)?;
             nodes.push(Node {
                 name: spec.name.clone(),
@@ -339,19 +360,32 @@ impl Simulation {
             });
         }
 
-        let lookup = |nodes: &[Node], r: &VarRef, location: &Location| -> Result<(usize, ScalarVariable), Error> {
-            let idx = scenario.instance_index(&r.instance).ok_or_else(|| Error::UnknownInstance {
-                name: r.instance.clone(),
-                known: scenario.fmus.iter().map(|f| f.name.clone()).collect(),
-                location: Some(location.clone()),
-            })?;
+        let lookup = |nodes: &[Node],
+                      r: &VarRef,
+                      location: &Location|
+         -> Result<(usize, ScalarVariable), Error> {
+            let idx =
+                scenario
+                    .instance_index(&r.instance)
+                    .ok_or_else(|| Error::UnknownInstance {
+                        name: r.instance.clone(),
+                        known: scenario.fmus.iter().map(|f| f.name.clone()).collect(),
+                        location: Some(location.clone()),
+                    })?;
             let md = nodes[idx].inst.model_description();
-            md.variable(&r.variable).cloned().map(|v| (idx, v)).ok_or_else(|| Error::UnknownVariable {
-                instance: r.instance.clone(),
-                name: r.variable.clone(),
-                suggestions: md.similar_names(&r.variable, 5).into_iter().map(str::to_owned).collect(),
-                location: Some(location.clone()),
-            })
+            md.variable(&r.variable)
+                .cloned()
+                .map(|v| (idx, v))
+                .ok_or_else(|| Error::UnknownVariable {
+                    instance: r.instance.clone(),
+                    name: r.variable.clone(),
+                    suggestions: md
+                        .similar_names(&r.variable, 5)
+                        .into_iter()
+                        .map(str::to_owned)
+                        .collect(),
+                    location: Some(location.clone()),
+                })
         };
 
         // ---- connections
@@ -363,13 +397,19 @@ impl Simulation {
             let what = format!("connection {} -> {}", c.from, c.to);
             if dv.causality != Causality::Input {
                 return Err(Error::Invalid {
-                    message: format!("{what}: {} has causality \"{}\"; only inputs can be connected to", c.to, dv.causality),
+                    message: format!(
+                        "{what}: {} has causality \"{}\"; only inputs can be connected to",
+                        c.to, dv.causality
+                    ),
                     location: Some(c.location.clone()),
                 });
             }
             if matches!(sv.causality, Causality::Independent | Causality::Input) {
                 return Err(Error::Invalid {
-                    message: format!("{what}: {} has causality \"{}\" and cannot drive a connection", c.from, sv.causality),
+                    message: format!(
+                        "{what}: {} has causality \"{}\" and cannot drive a connection",
+                        c.from, sv.causality
+                    ),
                     location: Some(c.location.clone()),
                 });
             }
@@ -385,8 +425,14 @@ impl Simulation {
             let dmd = nodes[di].inst.model_description();
             let su = smd.effective_unit(&sv).map(str::to_owned);
             let du = dmd.effective_unit(&dv).map(str::to_owned);
-            let sbase = su.as_deref().and_then(|u| smd.unit_definition(u)).and_then(|d| d.base_unit);
-            let dbase = du.as_deref().and_then(|u| dmd.unit_definition(u)).and_then(|d| d.base_unit);
+            let sbase = su
+                .as_deref()
+                .and_then(|u| smd.unit_definition(u))
+                .and_then(|d| d.base_unit);
+            let dbase = du
+                .as_deref()
+                .and_then(|u| dmd.unit_definition(u))
+                .and_then(|d| d.base_unit);
             if su != du || sbase != dbase {
                 return Err(Error::UnitMismatch {
                     what,
@@ -400,7 +446,11 @@ impl Simulation {
                 Some(kind) => {
                     let src_slot = nodes[si].read_slot(kind, sv.value_reference);
                     let dst_slot = nodes[di].input_slot(kind, &dv);
-                    let link = Link { src_slot, dst_node: di, dst_slot };
+                    let link = Link {
+                        src_slot,
+                        dst_node: di,
+                        dst_slot,
+                    };
                     match kind {
                         Kind::Real => links[si].real.push(link),
                         Kind::Int => links[si].int.push(link),
@@ -419,7 +469,10 @@ impl Simulation {
         for (idx, spec) in scenario.fmus.iter().enumerate() {
             for p in &spec.parameters {
                 let (name, value) = &p.value;
-                let r = VarRef { instance: spec.name.clone(), variable: name.clone() };
+                let r = VarRef {
+                    instance: spec.name.clone(),
+                    variable: name.clone(),
+                };
                 let (_, var) = lookup(&nodes, &r, &p.location)?;
                 let settable = matches!(var.causality, Causality::Parameter | Causality::Input)
                     || matches!(var.initial, Some(Initial::Exact | Initial::Approx));
@@ -429,12 +482,16 @@ impl Simulation {
                             "{r} cannot be set as a parameter (causality \"{}\", variability \"{}\", initial {})",
                             var.causality,
                             var.variability,
-                            var.initial.map(|i| format!("\"{i}\"")).unwrap_or_else(|| "default".into())
+                            var.initial
+                                .map(|i| format!("\"{i}\""))
+                                .unwrap_or_else(|| "default".into())
                         ),
                         location: Some(p.location.clone()),
                     });
                 }
-                if connected_inputs.contains_key(&(idx, var.value_reference)) && var.causality == Causality::Input {
+                if connected_inputs.contains_key(&(idx, var.value_reference))
+                    && var.causality == Causality::Input
+                {
                     return Err(Error::Invalid {
                         message: format!("{r} is a connected input; it cannot also be a parameter"),
                         location: Some(p.location.clone()),
@@ -451,7 +508,9 @@ impl Simulation {
                     (VarType::Real, ParamValue::Integer(x)) => Value::Real(*x as f64),
                     (VarType::Integer, ParamValue::Integer(x)) => {
                         Value::Integer(i32::try_from(*x).map_err(|_| Error::Invalid {
-                            message: format!("parameter {r} = {x} does not fit a 32-bit fmi2Integer"),
+                            message: format!(
+                                "parameter {r} = {x} does not fit a 32-bit fmi2Integer"
+                            ),
                             location: Some(p.location.clone()),
                         })?)
                     }
@@ -459,24 +518,31 @@ impl Simulation {
                     (VarType::String, ParamValue::String(x)) => Value::String(x.clone()),
                     _ => return Err(mismatch()),
                 };
-                nodes[idx].params.push((name.clone(), v, p.location.clone()));
+                nodes[idx]
+                    .params
+                    .push((name.clone(), v, p.location.clone()));
             }
         }
 
         // ---- recorded variables
         let mut columns = Vec::new();
         let mut probes = Vec::new();
-        let numeric_probe = |nodes: &mut Vec<Node>, r: &VarRef, location: &Location| -> Result<Probe, Error> {
-            let (idx, var) = lookup(nodes, r, location)?;
-            let kind = kind_of(var.var_type).ok_or_else(|| Error::TypeMismatch {
-                what: format!("{r} (recorded or compared)"),
-                expected: VarType::Real,
-                found: var.var_type.to_string(),
-                location: Some(location.clone()),
-            })?;
-            let slot = nodes[idx].read_slot(kind, var.value_reference);
-            Ok(Probe { node: idx, kind, slot })
-        };
+        let numeric_probe =
+            |nodes: &mut Vec<Node>, r: &VarRef, location: &Location| -> Result<Probe, Error> {
+                let (idx, var) = lookup(nodes, r, location)?;
+                let kind = kind_of(var.var_type).ok_or_else(|| Error::TypeMismatch {
+                    what: format!("{r} (recorded or compared)"),
+                    expected: VarType::Real,
+                    found: var.var_type.to_string(),
+                    location: Some(location.clone()),
+                })?;
+                let slot = nodes[idx].read_slot(kind, var.value_reference);
+                Ok(Probe {
+                    node: idx,
+                    kind,
+                    slot,
+                })
+            };
         if scenario.output.variables.is_empty() {
             for (idx, node) in nodes.iter_mut().enumerate() {
                 let outs: Vec<(String, Kind, u32)> = node
@@ -485,12 +551,18 @@ impl Simulation {
                     .variables
                     .iter()
                     .filter(|v| v.causality == Causality::Output)
-                    .filter_map(|v| kind_of(v.var_type).map(|k| (v.name.clone(), k, v.value_reference)))
+                    .filter_map(|v| {
+                        kind_of(v.var_type).map(|k| (v.name.clone(), k, v.value_reference))
+                    })
                     .collect();
                 for (name, kind, vr) in outs {
                     let slot = node.read_slot(kind, vr);
                     columns.push(format!("{}.{name}", node.name));
-                    probes.push(Probe { node: idx, kind, slot });
+                    probes.push(Probe {
+                        node: idx,
+                        kind,
+                        slot,
+                    });
                 }
             }
         } else {
@@ -501,17 +573,31 @@ impl Simulation {
         }
 
         // ---- conditions
-        let compile = |nodes: &mut Vec<Node>, c: &Condition, location: &Location| -> Result<CCondition, Error> {
+        let compile = |nodes: &mut Vec<Node>,
+                       c: &Condition,
+                       location: &Location|
+         -> Result<CCondition, Error> {
             let mut terms = Vec::new();
             for t in &c.terms {
-                terms.push(CTerm { probe: numeric_probe(nodes, &t.var, location)?, op: t.op, value: t.value });
+                terms.push(CTerm {
+                    probe: numeric_probe(nodes, &t.var, location)?,
+                    op: t.op,
+                    value: t.value,
+                });
             }
-            Ok(CCondition { text: c.to_string(), terms })
+            Ok(CCondition {
+                text: c.to_string(),
+                terms,
+            })
         };
         let (stop, after) = match &scenario.stop {
             None => (None, None),
             Some(s) => (
-                Some(compile(&mut nodes, &s.condition.value, &s.condition.location)?),
+                Some(compile(
+                    &mut nodes,
+                    &s.condition.value,
+                    &s.condition.location,
+                )?),
                 match &s.after {
                     None => None,
                     Some(a) => Some(compile(&mut nodes, &a.value, &a.location)?),
@@ -523,7 +609,17 @@ impl Simulation {
             refine.push(compile(&mut nodes, &r.value, &r.location)?);
         }
 
-        Ok(Simulation { scenario: scenario.clone(), nodes, links, columns, probes, stop, after, refine, ran: false })
+        Ok(Simulation {
+            scenario: scenario.clone(),
+            nodes,
+            links,
+            columns,
+            probes,
+            stop,
+            after,
+            refine,
+            ran: false,
+        })
     }
 
     /// The scenario.
@@ -543,7 +639,10 @@ impl Simulation {
 
     /// An instance by name, mutable (e.g. to set extra values before [`Simulation::run`]).
     pub fn instance_mut(&mut self, name: &str) -> Option<&mut Instance> {
-        self.nodes.iter_mut().find(|n| n.name == name).map(|n| &mut n.inst)
+        self.nodes
+            .iter_mut()
+            .find(|n| n.name == name)
+            .map(|n| &mut n.inst)
     }
 
     /// Runs the scenario: writes `<out_dir>/<scenario>.csv` and `<out_dir>/<scenario>.summary.json`.
@@ -554,15 +653,25 @@ impl Simulation {
     ///
     /// On failure the rows recorded so far are flushed, the summary gets an `error` object, and
     /// the error is returned together with the partial report.
-    pub fn run(&mut self, out_dir: impl AsRef<Path>, options: &RunOptions) -> Result<RunReport, RunError> {
+    pub fn run(
+        &mut self,
+        out_dir: impl AsRef<Path>,
+        options: &RunOptions,
+    ) -> Result<RunReport, RunError> {
         let wall_start = Instant::now();
         let out_dir = out_dir.as_ref();
         let csv_path = out_dir.join(format!("{}.csv", self.scenario.name));
         let summary_path = out_dir.join(format!("{}.summary.json", self.scenario.name));
         let sc = &self.scenario;
         let rows_hint = {
-            let dt = sc.output.interval.unwrap_or(sc.step.size).max(sc.step.min_size);
-            (((sc.stop_time - sc.start_time) / dt).ceil() as usize).saturating_add(2).min(4_000_000)
+            let dt = sc
+                .output
+                .interval
+                .unwrap_or(sc.step.size)
+                .max(sc.step.min_size);
+            (((sc.stop_time - sc.start_time) / dt).ceil() as usize)
+                .saturating_add(2)
+                .min(4_000_000)
         };
         let mut st = LoopState {
             series: TimeSeries::with_capacity(self.columns.clone(), rows_hint),
@@ -592,18 +701,29 @@ impl Simulation {
         let fmu_s = st.fmu_time.as_secs_f64();
         let mut report = RunReport {
             scenario: self.scenario.name.clone(),
-            status: result.as_ref().map(Clone::clone).unwrap_or(RunStatus::Error),
+            status: result
+                .as_ref()
+                .map(Clone::clone)
+                .unwrap_or(RunStatus::Error),
             start_time: self.scenario.start_time,
             end_time: st.t,
             sim_time_s: sim_time,
             wall_time_s: wall,
             loop_wall_time_s: loop_s,
-            real_time_factor: if wall > 0.0 { sim_time / wall } else { f64::INFINITY },
+            real_time_factor: if wall > 0.0 {
+                sim_time / wall
+            } else {
+                f64::INFINITY
+            },
             macro_steps: st.steps,
             min_step_s: if st.steps > 0 { st.h_min } else { 0.0 },
             max_step_s: st.h_max,
             fmu_step_time_s: fmu_s,
-            master_overhead_per_step_s: if st.steps > 0 { (loop_s - fmu_s).max(0.0) / st.steps as f64 } else { 0.0 },
+            master_overhead_per_step_s: if st.steps > 0 {
+                (loop_s - fmu_s).max(0.0) / st.steps as f64
+            } else {
+                0.0
+            },
             csv_path,
             summary_path: summary_path.clone(),
             series: st.series,
@@ -614,13 +734,21 @@ impl Simulation {
         }
         let summary = summary_json(&self.scenario, &report, result.as_ref().err());
         let written = serde_json::to_string_pretty(&summary)
-            .map_err(|e| Error::Invalid { message: format!("cannot serialise the summary: {e}"), location: None })
-            .and_then(|text| std::fs::write(&summary_path, text + "\n").map_err(io_err(&summary_path)));
+            .map_err(|e| Error::Invalid {
+                message: format!("cannot serialise the summary: {e}"),
+                location: None,
+            })
+            .and_then(|text| {
+                std::fs::write(&summary_path, text + "\n").map_err(io_err(&summary_path))
+            });
         match (result, written) {
             (Ok(_), Ok(())) => Ok(report),
             (Err(error), _) | (Ok(_), Err(error)) => {
                 report.status = RunStatus::Error;
-                Err(RunError { error, report: Box::new(report) })
+                Err(RunError {
+                    error,
+                    report: Box::new(report),
+                })
             }
         }
     }
@@ -640,18 +768,34 @@ impl Simulation {
             if self.ran {
                 node.inst.reset().map_err(|e| at(e, start))?;
             }
-            node.inst.setup_experiment(tol, start, Some(stop_time)).map_err(|e| at(e, start))?;
-            node.inst.enter_initialization_mode().map_err(|e| at(e, start))?;
+            node.inst
+                .setup_experiment(tol, start, Some(stop_time))
+                .map_err(|e| at(e, start))?;
+            node.inst
+                .enter_initialization_mode()
+                .map_err(|e| at(e, start))?;
             for (name, value, location) in &node.params {
-                node.inst.set_value(name, value.clone()).map_err(|e| match e {
-                    Error::Fmi(f) => at(f, start),
-                    Error::TypeMismatch { what, expected, found, .. } => {
-                        Error::TypeMismatch { what, expected, found, location: Some(location.clone()) }
-                    }
-                    other => other,
-                })?;
+                node.inst
+                    .set_value(name, value.clone())
+                    .map_err(|e| match e {
+                        Error::Fmi(f) => at(f, start),
+                        Error::TypeMismatch {
+                            what,
+                            expected,
+                            found,
+                            ..
+                        } => Error::TypeMismatch {
+                            what,
+                            expected,
+                            found,
+                            location: Some(location.clone()),
+                        },
+                        other => other,
+                    })?;
             }
-            node.inst.exit_initialization_mode().map_err(|e| at(e, start))?;
+            node.inst
+                .exit_initialization_mode()
+                .map_err(|e| at(e, start))?;
         }
         let order = self.scenario.order.clone();
         for &i in &order {
@@ -666,7 +810,11 @@ impl Simulation {
 
         // ---- macro steps
         let step = &self.scenario.step;
-        let (size, min_size, variable) = (step.size, step.min_size, step.policy == StepPolicy::Variable);
+        let (size, min_size, variable) = (
+            step.size,
+            step.min_size,
+            step.policy == StepPolicy::Variable,
+        );
         let eps = size * 1e-9;
         let interval = self.scenario.output.interval;
         let mut next_out_k: u64 = 1;
@@ -674,7 +822,8 @@ impl Simulation {
         if let Some(a) = &self.after {
             gate_open = self.holds(a);
         }
-        // Previous values of the terms used for crossing prediction (gate terms, then stop terms).
+        // Values at the start of the previous step of the terms used for crossing prediction
+        // (gate terms, then stop terms).
         let n_gate = self.after.as_ref().map_or(0, |c| c.terms.len());
         let mut prev: Vec<f64> = self
             .after
@@ -698,11 +847,17 @@ impl Simulation {
                 if self.refine.iter().any(|c| self.holds(c)) {
                     h = min_size;
                 }
-                let (cond, offset) = if gate_open { (self.stop.as_ref(), n_gate) } else { (self.after.as_ref(), 0) };
+                let (cond, offset) = if gate_open {
+                    (self.stop.as_ref(), n_gate)
+                } else {
+                    (self.after.as_ref(), 0)
+                };
                 if let Some(cond) = cond {
                     for (k, term) in cond.terms.iter().enumerate() {
                         let x = self.value(term.probe);
-                        if let Some(tc) = time_to_cross(term.op, x, prev[offset + k], term.value, last_h) {
+                        if let Some(tc) =
+                            time_to_cross(term.op, x, prev[offset + k], term.value, last_h)
+                        {
                             if tc < h {
                                 h = tc.max(min_size);
                             }
@@ -710,11 +865,25 @@ impl Simulation {
                     }
                 }
             }
-            let mut t_next = if variable { t + h } else { start + (st.steps + 1) as f64 * size };
+            let mut t_next = if variable {
+                t + h
+            } else {
+                start + (st.steps + 1) as f64 * size
+            };
             if t_next > stop_time - eps {
                 t_next = stop_time;
             }
             let h = t_next - t;
+            if variable {
+                // Values at the start of this step, for the next crossing prediction.
+                let mut k = 0;
+                for c in self.after.iter().chain(self.stop.iter()) {
+                    for term in &c.terms {
+                        prev[k] = self.value(term.probe);
+                        k += 1;
+                    }
+                }
+            }
 
             // Step and exchange.
             match coupling {
@@ -755,15 +924,11 @@ impl Simulation {
             if gate_open {
                 if let Some(stop) = &self.stop {
                     if self.holds(stop) {
-                        status = RunStatus::Stopped { time: t, condition: stop.text.clone() };
+                        status = RunStatus::Stopped {
+                            time: t,
+                            condition: stop.text.clone(),
+                        };
                     }
-                }
-            }
-            let mut k = 0;
-            for c in self.after.iter().chain(self.stop.iter()) {
-                for term in &c.terms {
-                    prev[k] = self.value(term.probe);
-                    k += 1;
                 }
             }
 
@@ -802,7 +967,13 @@ impl Simulation {
 
     /// `fmi2DoStep` on one node; `Some(status)` when the FMU asked to terminate.
     #[inline]
-    fn step_node(&mut self, i: usize, t: f64, h: f64, st: &mut LoopState) -> Result<Option<RunStatus>, Error> {
+    fn step_node(
+        &mut self,
+        i: usize,
+        t: f64,
+        h: f64,
+        st: &mut LoopState,
+    ) -> Result<Option<RunStatus>, Error> {
         let node = &mut self.nodes[i];
         let t0 = Instant::now();
         let s = node.inst.do_step(t, h, true);
@@ -811,7 +982,10 @@ impl Simulation {
             Status::Ok | Status::Warning => Ok(None),
             Status::Discard => {
                 if node.inst.terminated().unwrap_or(false) {
-                    Ok(Some(RunStatus::Terminated { instance: node.name.clone(), time: t + h }))
+                    Ok(Some(RunStatus::Terminated {
+                        instance: node.name.clone(),
+                        time: t + h,
+                    }))
                 } else {
                     Err(Error::Fmi(FmiError {
                         instance: node.name.clone(),
@@ -880,21 +1054,24 @@ impl Simulation {
         for l in &links.string {
             let v = self.nodes[i].inst.get_string(&[l.src_vr])?;
             let v: Vec<&str> = v.iter().map(String::as_str).collect();
-            self.nodes[l.dst_node].inst.set_string(&[l.dst_vr], &v).map_err(|e| match e {
-                Error::Fmi(f) => f,
-                other => FmiError {
-                    instance: self.nodes[l.dst_node].name.clone(),
-                    function: "fmi2SetString",
-                    status: Status::Error,
-                    time: None,
-                    messages: vec![crate::fmu::LogMessage {
+            self.nodes[l.dst_node]
+                .inst
+                .set_string(&[l.dst_vr], &v)
+                .map_err(|e| match e {
+                    Error::Fmi(f) => f,
+                    other => FmiError {
                         instance: self.nodes[l.dst_node].name.clone(),
+                        function: "fmi2SetString",
                         status: Status::Error,
-                        category: "master".into(),
-                        message: other.to_string(),
-                    }],
-                },
-            })?;
+                        time: None,
+                        messages: vec![crate::fmu::LogMessage {
+                            instance: self.nodes[l.dst_node].name.clone(),
+                            status: Status::Error,
+                            category: "master".into(),
+                            message: other.to_string(),
+                        }],
+                    },
+                })?;
         }
         Ok(())
     }
@@ -911,7 +1088,9 @@ impl Simulation {
 
     #[inline]
     fn holds(&self, c: &CCondition) -> bool {
-        c.terms.iter().all(|t| t.op.eval(self.value(t.probe), t.value))
+        c.terms
+            .iter()
+            .all(|t| t.op.eval(self.value(t.probe), t.value))
     }
 
     fn record(&self, st: &mut LoopState, t: f64) -> Result<(), Error> {
@@ -982,10 +1161,16 @@ fn summary_json(scenario: &Scenario, r: &RunReport, error: Option<&Error>) -> Js
     let obj = s.as_object_mut().expect("object literal");
     match &r.status {
         RunStatus::Stopped { time, condition } => {
-            obj.insert("stop".into(), json!({ "time_s": time, "condition": condition }));
+            obj.insert(
+                "stop".into(),
+                json!({ "time_s": time, "condition": condition }),
+            );
         }
         RunStatus::Terminated { instance, time } => {
-            obj.insert("terminated_by".into(), json!({ "instance": instance, "time_s": time }));
+            obj.insert(
+                "terminated_by".into(),
+                json!({ "instance": instance, "time_s": time }),
+            );
         }
         _ => {}
     }
@@ -1023,8 +1208,16 @@ mod tests {
         // x falls from 1.0 to 0.9 over 0.1 s: rate -1, so x < 0.5 in 0.4 s.
         let tc = time_to_cross(CmpOp::Lt, 0.9, 1.0, 0.5, 0.1).unwrap();
         assert!((tc - 0.4).abs() < 1e-12);
-        assert_eq!(time_to_cross(CmpOp::Lt, 0.9, 0.8, 0.5, 0.1), None, "moving away");
-        assert_eq!(time_to_cross(CmpOp::Lt, 0.4, 0.5, 0.5, 0.1), None, "already true");
+        assert_eq!(
+            time_to_cross(CmpOp::Lt, 0.9, 0.8, 0.5, 0.1),
+            None,
+            "moving away"
+        );
+        assert_eq!(
+            time_to_cross(CmpOp::Lt, 0.4, 0.5, 0.5, 0.1),
+            None,
+            "already true"
+        );
         let tc = time_to_cross(CmpOp::Ge, 2.0, 1.0, 4.0, 0.5).unwrap();
         assert!((tc - 1.0).abs() < 1e-12);
         assert_eq!(time_to_cross(CmpOp::Eq, 0.9, 1.0, 0.5, 0.1), None);

@@ -73,8 +73,12 @@ fn connector_kind(c: Causality) -> Option<&'static str> {
 /// Writes the `SystemStructure.ssd` text for a scenario whose components are given in the
 /// scenario's instance order. Checks that connection ends and parameters exist and have a
 /// connector type.
-pub fn system_structure_xml(scenario: &Scenario, components: &[SspComponent<'_>]) -> Result<String, Error> {
-    let by_name: HashMap<&str, &SspComponent<'_>> = components.iter().map(|c| (c.name, c)).collect();
+pub fn system_structure_xml(
+    scenario: &Scenario,
+    components: &[SspComponent<'_>],
+) -> Result<String, Error> {
+    let by_name: HashMap<&str, &SspComponent<'_>> =
+        components.iter().map(|c| (c.name, c)).collect();
     let mut x = String::new();
     let w = &mut x;
     // Writing to a String cannot fail.
@@ -97,24 +101,42 @@ pub fn system_structure_xml(scenario: &Scenario, components: &[SspComponent<'_>]
         );
         let _ = writeln!(w, "        <ssd:Connectors>");
         for v in &comp.model.variables {
-            let (Some(kind), Some(ty)) = (connector_kind(v.causality), ssc_type(v.var_type)) else { continue };
-            let _ = writeln!(w, r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#, esc(&v.name));
+            let (Some(kind), Some(ty)) = (connector_kind(v.causality), ssc_type(v.var_type)) else {
+                continue;
+            };
+            let _ = writeln!(
+                w,
+                r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#,
+                esc(&v.name)
+            );
         }
         let _ = writeln!(w, "        </ssd:Connectors>");
         if !spec.parameters.is_empty() {
             let _ = writeln!(w, "        <ssd:ParameterBindings>");
             let _ = writeln!(w, "          <ssd:ParameterBinding>");
             let _ = writeln!(w, "            <ssd:ParameterValues>");
-            let _ = writeln!(w, r#"              <ssv:ParameterSet version="1.0" name="{}">"#, esc(&spec.name));
+            let _ = writeln!(
+                w,
+                r#"              <ssv:ParameterSet version="1.0" name="{}">"#,
+                esc(&spec.name)
+            );
             let _ = writeln!(w, "                <ssv:Parameters>");
             for p in &spec.parameters {
                 let (name, value) = &p.value;
-                let var = comp.model.variable(name).ok_or_else(|| Error::UnknownVariable {
-                    instance: spec.name.clone(),
-                    name: name.clone(),
-                    suggestions: comp.model.similar_names(name, 5).into_iter().map(str::to_owned).collect(),
-                    location: Some(p.location.clone()),
-                })?;
+                let var = comp
+                    .model
+                    .variable(name)
+                    .ok_or_else(|| Error::UnknownVariable {
+                        instance: spec.name.clone(),
+                        name: name.clone(),
+                        suggestions: comp
+                            .model
+                            .similar_names(name, 5)
+                            .into_iter()
+                            .map(str::to_owned)
+                            .collect(),
+                        location: Some(p.location.clone()),
+                    })?;
                 let mismatch = || Error::TypeMismatch {
                     what: format!("parameter {}.{name}", spec.name),
                     expected: var.var_type,
@@ -123,13 +145,25 @@ pub fn system_structure_xml(scenario: &Scenario, components: &[SspComponent<'_>]
                 };
                 let element = match (var.var_type, value) {
                     (VarType::Real, ParamValue::Real(v)) => format!(r#"<ssv:Real value="{v:?}"/>"#),
-                    (VarType::Real, ParamValue::Integer(v)) => format!(r#"<ssv:Real value="{:?}"/>"#, *v as f64),
-                    (VarType::Integer, ParamValue::Integer(v)) => format!(r#"<ssv:Integer value="{v}"/>"#),
-                    (VarType::Boolean, ParamValue::Boolean(v)) => format!(r#"<ssv:Boolean value="{v}"/>"#),
-                    (VarType::String, ParamValue::String(v)) => format!(r#"<ssv:String value="{}"/>"#, esc(v)),
+                    (VarType::Real, ParamValue::Integer(v)) => {
+                        format!(r#"<ssv:Real value="{:?}"/>"#, *v as f64)
+                    }
+                    (VarType::Integer, ParamValue::Integer(v)) => {
+                        format!(r#"<ssv:Integer value="{v}"/>"#)
+                    }
+                    (VarType::Boolean, ParamValue::Boolean(v)) => {
+                        format!(r#"<ssv:Boolean value="{v}"/>"#)
+                    }
+                    (VarType::String, ParamValue::String(v)) => {
+                        format!(r#"<ssv:String value="{}"/>"#, esc(v))
+                    }
                     _ => return Err(mismatch()),
                 };
-                let _ = writeln!(w, r#"                  <ssv:Parameter name="{}">{element}</ssv:Parameter>"#, esc(name));
+                let _ = writeln!(
+                    w,
+                    r#"                  <ssv:Parameter name="{}">{element}</ssv:Parameter>"#,
+                    esc(name)
+                );
             }
             let _ = writeln!(w, "                </ssv:Parameters>");
             let _ = writeln!(w, "              </ssv:ParameterSet>");
@@ -144,17 +178,28 @@ pub fn system_structure_xml(scenario: &Scenario, components: &[SspComponent<'_>]
         let _ = writeln!(w, "    <ssd:Connections>");
         for c in &scenario.connections {
             for r in [&c.from, &c.to] {
-                let comp = by_name.get(r.instance.as_str()).ok_or_else(|| Error::UnknownInstance {
-                    name: r.instance.clone(),
-                    known: components.iter().map(|c| c.name.to_owned()).collect(),
-                    location: Some(c.location.clone()),
-                })?;
-                let var = comp.model.variable(&r.variable).ok_or_else(|| Error::UnknownVariable {
-                    instance: r.instance.clone(),
-                    name: r.variable.clone(),
-                    suggestions: comp.model.similar_names(&r.variable, 5).into_iter().map(str::to_owned).collect(),
-                    location: Some(c.location.clone()),
-                })?;
+                let comp =
+                    by_name
+                        .get(r.instance.as_str())
+                        .ok_or_else(|| Error::UnknownInstance {
+                            name: r.instance.clone(),
+                            known: components.iter().map(|c| c.name.to_owned()).collect(),
+                            location: Some(c.location.clone()),
+                        })?;
+                let var =
+                    comp.model
+                        .variable(&r.variable)
+                        .ok_or_else(|| Error::UnknownVariable {
+                            instance: r.instance.clone(),
+                            name: r.variable.clone(),
+                            suggestions: comp
+                                .model
+                                .similar_names(&r.variable, 5)
+                                .into_iter()
+                                .map(str::to_owned)
+                                .collect(),
+                            location: Some(c.location.clone()),
+                        })?;
                 if connector_kind(var.causality).is_none() || ssc_type(var.var_type).is_none() {
                     return Err(Error::Invalid {
                         message: format!(
@@ -202,7 +247,10 @@ pub fn export_ssp(scenario: &Scenario, path: impl AsRef<Path>) -> Result<(), Err
             sources.push((entry, canonical));
             continue;
         }
-        let file_name = canonical.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_else(|| "model.fmu".into());
+        let file_name = canonical
+            .file_name()
+            .map(|f| f.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "model.fmu".into());
         let mut entry = format!("resources/{file_name}");
         if sources.iter().any(|(e, _)| *e == entry) {
             entry = format!("resources/{}-{file_name}", spec.name);
@@ -214,19 +262,29 @@ pub fn export_ssp(scenario: &Scenario, path: impl AsRef<Path>) -> Result<(), Err
         .iter()
         .zip(&models)
         .zip(&sources)
-        .map(|((spec, model), (source, _))| SspComponent { name: &spec.name, source, model })
+        .map(|((spec, model), (source, _))| SspComponent {
+            name: &spec.name,
+            source,
+            model,
+        })
         .collect();
     let ssd = system_structure_xml(scenario, &components)?;
 
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(io_err(parent))?;
     }
-    let zip_err = |e: zip::result::ZipError| Error::Io { path: path.to_path_buf(), source: std::io::Error::other(e) };
+    let zip_err = |e: zip::result::ZipError| Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e),
+    };
     let file = std::fs::File::create(path).map_err(io_err(path))?;
     let mut zip = zip::ZipWriter::new(file);
-    let deflated = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
-    let stored = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
-    zip.start_file("SystemStructure.ssd", deflated).map_err(zip_err)?;
+    let deflated = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated);
+    let stored =
+        zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Stored);
+    zip.start_file("SystemStructure.ssd", deflated)
+        .map_err(zip_err)?;
     zip.write_all(ssd.as_bytes()).map_err(io_err(path))?;
     let mut written: Vec<&str> = Vec::new();
     for (entry, fmu_path) in &sources {
@@ -292,8 +350,16 @@ to = "a.u"
     fn xml(s: &Scenario) -> Result<String, Error> {
         let md = ModelDescription::parse(MD).unwrap();
         let comps = [
-            SspComponent { name: "a", source: "resources/A.fmu", model: &md },
-            SspComponent { name: "b", source: "resources/B.fmu", model: &md },
+            SspComponent {
+                name: "a",
+                source: "resources/A.fmu",
+                model: &md,
+            },
+            SspComponent {
+                name: "b",
+                source: "resources/B.fmu",
+                model: &md,
+            },
         ];
         system_structure_xml(s, &comps)
     }
@@ -307,17 +373,27 @@ to = "a.u"
         assert_eq!(root.tag_name().name(), "SystemStructureDescription");
         assert_eq!(root.attribute("version"), Some("1.0"));
         assert_eq!(root.attribute("name"), Some("pair"));
-        let comps: Vec<_> = doc.descendants().filter(|n| n.has_tag_name((NS_SSD, "Component"))).collect();
+        let comps: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name((NS_SSD, "Component")))
+            .collect();
         assert_eq!(comps.len(), 2);
         assert_eq!(comps[0].attribute("source"), Some("resources/A.fmu"));
-        assert_eq!(comps[0].attribute("type"), Some("application/x-fmu-sharedlibrary"));
+        assert_eq!(
+            comps[0].attribute("type"),
+            Some("application/x-fmu-sharedlibrary")
+        );
         let connectors: Vec<(&str, &str, &str)> = comps[0]
             .descendants()
             .filter(|n| n.has_tag_name((NS_SSD, "Connector")))
             .map(|n| {
                 let ty = n.first_element_child().unwrap();
                 assert_eq!(ty.tag_name().namespace(), Some(NS_SSC));
-                (n.attribute("name").unwrap(), n.attribute("kind").unwrap(), ty.tag_name().name())
+                (
+                    n.attribute("name").unwrap(),
+                    n.attribute("kind").unwrap(),
+                    ty.tag_name().name(),
+                )
             })
             .collect();
         assert_eq!(
@@ -336,24 +412,51 @@ to = "a.u"
             .filter(|n| n.has_tag_name((NS_SSV, "Parameter")))
             .map(|n| {
                 let v = n.first_element_child().unwrap();
-                (n.attribute("name").unwrap(), v.tag_name().name(), v.attribute("value").unwrap())
+                (
+                    n.attribute("name").unwrap(),
+                    v.tag_name().name(),
+                    v.attribute("value").unwrap(),
+                )
             })
             .collect();
         assert!(params.contains(&("k", "Real", "3.0")), "{params:?}");
         assert!(params.contains(&("n", "Integer", "4")));
         assert!(params.contains(&("on", "Boolean", "true")));
         assert!(params.contains(&("s&t", "String", "x<y")));
-        assert!(comps[1].descendants().all(|n| !n.has_tag_name((NS_SSD, "ParameterBindings"))));
-        let conns: Vec<_> = doc.descendants().filter(|n| n.has_tag_name((NS_SSD, "Connection"))).collect();
+        assert!(
+            comps[1]
+                .descendants()
+                .all(|n| !n.has_tag_name((NS_SSD, "ParameterBindings")))
+        );
+        let conns: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name((NS_SSD, "Connection")))
+            .collect();
         assert_eq!(conns.len(), 2);
         assert_eq!(
-            ["startElement", "startConnector", "endElement", "endConnector"].map(|a| conns[0].attribute(a).unwrap()),
+            [
+                "startElement",
+                "startConnector",
+                "endElement",
+                "endConnector"
+            ]
+            .map(|a| conns[0].attribute(a).unwrap()),
             ["a", "x", "b", "u"]
         );
-        let de = doc.descendants().find(|n| n.has_tag_name((NS_SSD, "DefaultExperiment"))).unwrap();
-        assert_eq!((de.attribute("startTime"), de.attribute("stopTime")), (Some("0.0"), Some("2.5")));
+        let de = doc
+            .descendants()
+            .find(|n| n.has_tag_name((NS_SSD, "DefaultExperiment")))
+            .unwrap();
+        assert_eq!(
+            (de.attribute("startTime"), de.attribute("stopTime")),
+            (Some("0.0"), Some("2.5"))
+        );
         // Element order required by the SSD schema: System, then DefaultExperiment.
-        let kids: Vec<_> = root.children().filter(|n| n.is_element()).map(|n| n.tag_name().name()).collect();
+        let kids: Vec<_> = root
+            .children()
+            .filter(|n| n.is_element())
+            .map(|n| n.tag_name().name())
+            .collect();
         assert_eq!(kids, ["System", "DefaultExperiment"]);
     }
 
@@ -362,13 +465,24 @@ to = "a.u"
         let mut s = scenario("");
         s.connections[0].to.variable = "uu".into();
         let e = xml(&s).unwrap_err().to_string();
-        assert!(e.contains("no variable \"uu\"") && e.contains("did you mean: u"), "{e}");
+        assert!(
+            e.contains("no variable \"uu\"") && e.contains("did you mean: u"),
+            "{e}"
+        );
         let mut s = scenario("");
         s.connections[0].from.variable = "loc".into();
-        assert!(xml(&s).unwrap_err().to_string().contains("has no SSP connector"));
+        assert!(
+            xml(&s)
+                .unwrap_err()
+                .to_string()
+                .contains("has no SSP connector")
+        );
         let mut s = scenario("");
         s.fmus[0].parameters[0].value.1 = ParamValue::Boolean(true);
         let e = xml(&s).unwrap_err().to_string();
-        assert!(e.contains("type mismatch") && e.contains("expected Real, found boolean"), "{e}");
+        assert!(
+            e.contains("type mismatch") && e.contains("expected Real, found boolean"),
+            "{e}"
+        );
     }
 }

@@ -4,11 +4,15 @@ mod common;
 
 use common::{exact, fmu_dir, load_scenario, parse_scenario, scratch, workspace};
 use master::{
-    Coupling, Error, Fmu, InstanceOptions, RunOptions, RunStatus, Simulation, Status, StepPolicy, export_ssp,
+    Coupling, Error, Fmu, InstanceOptions, RunOptions, RunStatus, Simulation, Status, StepPolicy,
+    export_ssp,
 };
 
 fn quiet() -> RunOptions {
-    RunOptions { progress: Some(false), ..RunOptions::default() }
+    RunOptions {
+        progress: Some(false),
+        ..RunOptions::default()
+    }
 }
 
 /// Max |error| of x1 and x2 against the exact solution over all recorded rows.
@@ -59,18 +63,33 @@ fn gauss_seidel_oscillator_matches_the_exact_solution() {
     // CSV: header and full-precision rows equal to the in-memory series.
     let csv = std::fs::read_to_string(dir.join("out/oscillator.csv")).unwrap();
     let mut lines = csv.lines();
-    assert_eq!(lines.next().unwrap(), "time,mass.x,mass.v,spring.x,spring.v,spring.F");
-    let last: Vec<f64> = csv.lines().last().unwrap().split(',').map(|f| f.parse().unwrap()).collect();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time,mass.x,mass.v,spring.x,spring.v,spring.F"
+    );
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|f| f.parse().unwrap())
+        .collect();
     assert_eq!(last[0], 10.0);
     assert_eq!(&last[1..], report.series.row(report.series.len() - 1));
 
     // Summary.
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("out/oscillator.summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("out/oscillator.summary.json")).unwrap(),
+    )
+    .unwrap();
     assert_eq!(summary["status"], "completed");
     assert_eq!(summary["macro_steps"], 1000);
     assert!((summary["sim_time_s"].as_f64().unwrap() - 10.0).abs() < 1e-12);
-    for key in ["wall_time_s", "real_time_factor", "master_overhead_per_step_s"] {
+    for key in [
+        "wall_time_s",
+        "real_time_factor",
+        "master_overhead_per_step_s",
+    ] {
         assert!(summary[key].as_f64().unwrap() > 0.0, "{key}");
     }
     assert!(summary.get("error").is_none());
@@ -84,16 +103,25 @@ fn gauss_seidel_oscillator_matches_the_exact_solution() {
 fn convergence_order_is_one_for_both_schemes() {
     let steps = [0.04, 0.02, 0.01, 0.005];
     for coupling in [Coupling::GaussSeidel, Coupling::Jacobi] {
-        let errors: Vec<f64> =
-            steps.iter().map(|&h| max_error(&run(&oscillator(coupling, h), &format!("conv-{h}")).series)).collect();
+        let errors: Vec<f64> = steps
+            .iter()
+            .map(|&h| max_error(&run(&oscillator(coupling, h), &format!("conv-{h}")).series))
+            .collect();
         eprintln!("{coupling:?}:");
         for (i, (h, e)) in steps.iter().zip(&errors).enumerate() {
-            let order = if i > 0 { format!("{:.3}", (errors[i - 1] / e).log2()) } else { "-".into() };
+            let order = if i > 0 {
+                format!("{:.3}", (errors[i - 1] / e).log2())
+            } else {
+                "-".into()
+            };
             eprintln!("  H = {h:<6} max error = {e:.3e}  observed order = {order}");
         }
         for w in errors.windows(2) {
             let p = (w[0] / w[1]).log2();
-            assert!((0.85..1.15).contains(&p), "{coupling:?}: observed order {p} (errors {errors:?})");
+            assert!(
+                (0.85..1.15).contains(&p),
+                "{coupling:?}: observed order {p} (errors {errors:?})"
+            );
         }
     }
     // Gauss-Seidel uses newer values than Jacobi, so it is more accurate at equal step.
@@ -161,7 +189,9 @@ fn failing_fmu_keeps_the_csv_and_reports_the_error() {
     };
     let err = sim.run(dir.join("out"), &metrics).unwrap_err();
     eprintln!("{err}");
-    let Error::Fmi(fmi) = &err.error else { panic!("expected an FMI error, got {}", err.error) };
+    let Error::Fmi(fmi) = &err.error else {
+        panic!("expected an FMI error, got {}", err.error)
+    };
     assert_eq!(fmi.status, Status::Error);
     let t_fail = fmi.time.unwrap();
     assert!(t_fail > 0.1 && t_fail < 100.0, "failure time {t_fail}");
@@ -174,11 +204,21 @@ fn failing_fmu_keeps_the_csv_and_reports_the_error() {
     let rows = csv.lines().count() - 1;
     assert!(rows > 2, "{rows} rows");
     assert_eq!(rows, err.report.series.len());
-    let last_t: f64 = csv.lines().last().unwrap().split(',').next().unwrap().parse().unwrap();
+    let last_t: f64 = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
     assert!(last_t <= t_fail + 1e-9 && last_t > 0.0);
 
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("out/unstable.summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.join("out/unstable.summary.json")).unwrap(),
+    )
+    .unwrap();
     assert_eq!(summary["status"], "error");
     assert_eq!(summary["error"]["instance"], fmi.instance.as_str());
     assert_eq!(summary["error"]["status"], "fmi2Error");
@@ -214,7 +254,9 @@ e = 0.7
     assert_eq!(s.step.policy, StepPolicy::Variable);
     let mut sim = Simulation::new(&s, dir.join("work")).unwrap();
     let report = sim.run(dir.join("out"), &quiet()).unwrap();
-    let RunStatus::Stopped { time, condition } = &report.status else { panic!("{:?}", report.status) };
+    let RunStatus::Stopped { time, condition } = &report.status else {
+        panic!("{:?}", report.status)
+    };
     assert!(condition.contains("ball.h < 0.3"));
     // After the first bounce (v = 0.7·sqrt(2 g h0)) the ball rises to 0.49 m and falls back
     // through 0.3 m: the stop must be after the apex and before the second impact.
@@ -223,8 +265,15 @@ e = 0.7
     let v1 = 0.7 * (2.0 * g).sqrt();
     let t_apex = t_impact + v1 / g;
     let t_03 = t_apex + (2.0 * (v1 * v1 / (2.0 * g) - 0.3) / g).sqrt();
-    assert!((time - t_03).abs() < 0.01, "stopped at {time}, expected {t_03}");
-    assert!(report.min_step_s < 0.05 && report.min_step_s >= 0.0005 * (1.0 - 1e-9), "{}", report.min_step_s);
+    assert!(
+        (time - t_03).abs() < 0.01,
+        "stopped at {time}, expected {t_03}"
+    );
+    assert!(
+        report.min_step_s < 0.05 && report.min_step_s >= 0.0005 * (1.0 - 1e-9),
+        "{}",
+        report.min_step_s
+    );
     assert!(report.max_step_s <= 0.05 + 1e-12);
     let h = report.series.last("ball.h").unwrap();
     assert!(h < 0.3 && h > 0.29, "h at stop {h}");
@@ -239,26 +288,56 @@ fn scenario_errors_name_variables_units_and_types() {
         [[fmu]]\nname = \"ball\"\npath = \"BouncingBall.fmu\"\n";
     let check = |conn: &str, tag: &str| -> String {
         let s = parse_scenario(&format!("{base}[[connection]]\n{conn}\n"), &dir, tag);
-        Simulation::new(&s, dir.join(format!("work-{tag}"))).unwrap_err().to_string()
+        Simulation::new(&s, dir.join(format!("work-{tag}")))
+            .unwrap_err()
+            .to_string()
     };
     let e = check("from = \"mass.x\"\nto = \"spring.v1\"", "unit");
-    assert!(e.contains("unit mismatch") && e.contains("\"m\"") && e.contains("\"m/s\"") && e.contains("s^-1"), "{e}");
+    assert!(
+        e.contains("unit mismatch")
+            && e.contains("\"m\"")
+            && e.contains("\"m/s\"")
+            && e.contains("s^-1"),
+        "{e}"
+    );
     assert!(e.contains("unit.toml:13 (connection[0])"), "{e}");
     let e = check("from = \"ball.bounces\"\nto = \"mass.F\"", "type");
-    assert!(e.contains("type mismatch") && e.contains("expected Real, found Integer"), "{e}");
+    assert!(
+        e.contains("type mismatch") && e.contains("expected Real, found Integer"),
+        "{e}"
+    );
     let e = check("from = \"mass.xx\"\nto = \"spring.x1\"", "unknown");
-    assert!(e.contains("no variable \"xx\"") && e.contains("did you mean: x"), "{e}");
+    assert!(
+        e.contains("no variable \"xx\"") && e.contains("did you mean: x"),
+        "{e}"
+    );
     let e = check("from = \"mass.x\"\nto = \"spring.x\"", "notinput");
     assert!(e.contains("only inputs can be connected"), "{e}");
 
-    let s = parse_scenario(&format!("{base}[fmu.parameters]\nh0 = true\n"), &dir, "param");
-    let e = Simulation::new(&s, dir.join("work-param")).unwrap_err().to_string();
-    assert!(e.contains("parameter ball.h0") && e.contains("found boolean"), "{e}");
+    let s = parse_scenario(
+        &format!("{base}[fmu.parameters]\nh0 = true\n"),
+        &dir,
+        "param",
+    );
+    let e = Simulation::new(&s, dir.join("work-param"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("parameter ball.h0") && e.contains("found boolean"),
+        "{e}"
+    );
 
     let mut s = parse_scenario(base, &dir, "missing");
     s.fmus[0].candidates = vec![dir.join("nope/OscillatorMass.fmu")];
-    let e = Simulation::new(&s, dir.join("work-missing")).unwrap_err().to_string();
-    assert!(e.contains("FMU \"mass\"") && e.contains("not found") && e.contains("nope/OscillatorMass.fmu"), "{e}");
+    let e = Simulation::new(&s, dir.join("work-missing"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("FMU \"mass\"")
+            && e.contains("not found")
+            && e.contains("nope/OscillatorMass.fmu"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -266,10 +345,16 @@ fn instance_api_lifecycle_state_and_errors() {
     let fmu = Fmu::load(fmu_dir().join("OscillatorMass.fmu")).unwrap();
     assert_eq!(fmu.version(), "2.0");
     assert_eq!(fmu.types_platform(), "default");
-    assert!(fmu.library_path().ends_with("binaries/linux64/OscillatorMass.so"));
+    assert!(
+        fmu.library_path()
+            .ends_with("binaries/linux64/OscillatorMass.so")
+    );
     assert!(fmu.resource_uri().starts_with("file:///"));
     let md = fmu.model_description();
-    assert_eq!(md.co_simulation.as_ref().unwrap().model_identifier, "OscillatorMass");
+    assert_eq!(
+        md.co_simulation.as_ref().unwrap().model_identifier,
+        "OscillatorMass"
+    );
 
     // Illegal sequence: the FMU's Error status and its log text come back.
     let mut bad = fmu.instantiate("early").unwrap();
@@ -279,19 +364,32 @@ fn instance_api_lifecycle_state_and_errors() {
     drop(bad);
 
     // Wrong GUID: instantiation is refused.
-    let opts = InstanceOptions { guid: Some("{not-the-guid}".into()), ..InstanceOptions::default() };
+    let opts = InstanceOptions {
+        guid: Some("{not-the-guid}".into()),
+        ..InstanceOptions::default()
+    };
     let e = fmu.instantiate_with("wrong", &opts).unwrap_err();
     assert!(e.to_string().contains("fmi2Instantiate"), "{e}");
 
     let mut a = fmu.instantiate("a").unwrap();
     a.setup_experiment(None, 0.0, None).unwrap();
     a.enter_initialization_mode().unwrap();
-    a.set_real_by_name("x0", 1.0).unwrap();
+    a.set_real_by_name("x0", 2.0).unwrap();
     a.set_real_by_name("k", 4.0).unwrap();
     a.exit_initialization_mode().unwrap();
-    assert_eq!(a.get_real_by_name("x").unwrap(), 1.0);
-    assert!(a.get_real_by_name("nope").unwrap_err().to_string().contains("has no variable"));
-    assert!(a.set_value("x0", true).unwrap_err().to_string().contains("type mismatch"));
+    assert_eq!(a.get_real_by_name("x").unwrap(), 2.0);
+    assert!(
+        a.get_real_by_name("nope")
+            .unwrap_err()
+            .to_string()
+            .contains("has no variable")
+    );
+    assert!(
+        a.set_value("x0", true)
+            .unwrap_err()
+            .to_string()
+            .contains("type mismatch")
+    );
 
     let h = 0.01;
     let mut t = 0.0;
@@ -308,8 +406,8 @@ fn instance_api_lifecycle_state_and_errors() {
         t += h;
         trajectory.push(a.get_real_by_name("x").unwrap());
     }
-    // Exact solution x = cos(2t) for k = 4, m = 1.
-    assert!((trajectory[9] - (2.0 * t).cos()).abs() < 1e-9);
+    // Exact solution x = 2 cos(2t) for k = 4, m = 1, x0 = 2.
+    assert!((trajectory[9] - 2.0 * (2.0 * t).cos()).abs() < 1e-9);
     // Restore and replay: bit-identical.
     a.set_fmu_state(&state).unwrap();
     assert_eq!(a.get_real_by_name("x").unwrap(), x_saved);
@@ -331,9 +429,9 @@ fn instance_api_lifecycle_state_and_errors() {
     a.reset().unwrap();
     a.setup_experiment(None, 0.0, None).unwrap();
     a.enter_initialization_mode().unwrap();
-    eprintln!("after reset: x0 = {}, k = {}", a.get_real_by_name("x0").unwrap(), a.get_real_by_name("k").unwrap());
+    assert_eq!(a.get_real_by_name("k").unwrap(), 1.0, "start value of k");
     a.exit_initialization_mode().unwrap();
-    assert_eq!(a.get_real_by_name("x").unwrap(), 0.0);
+    assert_eq!(a.get_real_by_name("x").unwrap(), 1.0, "start value of x0");
     a.terminate().unwrap();
 
     // Two instances of one FMU stay independent.
@@ -347,7 +445,10 @@ fn instance_api_lifecycle_state_and_errors() {
     }
     b.do_step(0.0, 0.5, true).unwrap();
     c.do_step(0.0, 0.5, true).unwrap();
-    let (xb, xc) = (b.get_real_by_name("x").unwrap(), c.get_real_by_name("x").unwrap());
+    let (xb, xc) = (
+        b.get_real_by_name("x").unwrap(),
+        c.get_real_by_name("x").unwrap(),
+    );
     assert!((xc - 3.0 * xb).abs() < 1e-12, "{xb} {xc}");
     // Instances can move to another thread.
     std::thread::spawn(move || {
@@ -367,23 +468,51 @@ fn ssp_export_has_the_layout_importers_need() {
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
     let mut names: Vec<String> = zip.file_names().map(str::to_owned).collect();
     names.sort();
-    assert_eq!(names, ["SystemStructure.ssd", "resources/OscillatorMass.fmu", "resources/OscillatorSpring.fmu"]);
+    assert_eq!(
+        names,
+        [
+            "SystemStructure.ssd",
+            "resources/OscillatorMass.fmu",
+            "resources/OscillatorSpring.fmu"
+        ]
+    );
     let mut ssd = String::new();
-    std::io::Read::read_to_string(&mut zip.by_name("SystemStructure.ssd").unwrap(), &mut ssd).unwrap();
+    std::io::Read::read_to_string(&mut zip.by_name("SystemStructure.ssd").unwrap(), &mut ssd)
+        .unwrap();
     let doc = roxmltree::Document::parse(&ssd).unwrap();
     let ns = "http://ssp-standard.org/SSP1/SystemStructureDescription";
-    assert_eq!(doc.descendants().filter(|n| n.has_tag_name((ns, "Connection"))).count(), 3);
-    assert_eq!(doc.descendants().filter(|n| n.has_tag_name((ns, "Component"))).count(), 2);
+    assert_eq!(
+        doc.descendants()
+            .filter(|n| n.has_tag_name((ns, "Connection")))
+            .count(),
+        3
+    );
+    assert_eq!(
+        doc.descendants()
+            .filter(|n| n.has_tag_name((ns, "Component")))
+            .count(),
+        2
+    );
     let ssv = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
-    assert_eq!(doc.descendants().filter(|n| n.has_tag_name((ssv, "Parameter"))).count(), 12);
+    assert_eq!(
+        doc.descendants()
+            .filter(|n| n.has_tag_name((ssv, "Parameter")))
+            .count(),
+        12
+    );
     // Deterministic archive.
     let again = dir.join("again.ssp");
     export_ssp(&s, &again).unwrap();
-    assert_eq!(std::fs::read(&path).unwrap(), std::fs::read(&again).unwrap());
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
 
     // When fmpy is importable, run the SSP with it and compare with our Jacobi run.
     let py = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
-    let probe = std::process::Command::new(&py).args(["-c", "import fmpy.ssp.simulation"]).status();
+    let probe = std::process::Command::new(&py)
+        .args(["-c", "import fmpy.ssp.simulation"])
+        .status();
     if !probe.map(|s| s.success()).unwrap_or(false) {
         eprintln!("fmpy not importable with {py}; skipping the fmpy run of the SSP");
         return;
@@ -394,10 +523,20 @@ fn ssp_export_has_the_layout_importers_need() {
          print(repr(float(r['time'][-1])), repr(float(r['mass.x'][-1])))\n",
         path.display().to_string()
     );
-    let out = std::process::Command::new(&py).args(["-c", &script]).output().unwrap();
-    assert!(out.status.success(), "fmpy failed: {}", String::from_utf8_lossy(&out.stderr));
+    let out = std::process::Command::new(&py)
+        .args(["-c", &script])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "fmpy failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8(out.stdout).unwrap();
-    let vals: Vec<f64> = text.split_whitespace().map(|v| v.parse().unwrap()).collect();
+    let vals: Vec<f64> = text
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect();
     assert!(vals[0] >= 0.99, "fmpy reached t = {}", vals[0]);
     // fmpy ignores inline ParameterBindings and starts inputs at 0, so only a loose check:
     // with the FMUs' default parameters x stays at its start value 0 (nothing excites it).
@@ -421,5 +560,9 @@ fn master_overhead_per_macro_step() {
         report.master_overhead_per_step_s * 1e6
     );
     // Generous bound so that debug builds on a loaded machine pass too.
-    assert!(report.master_overhead_per_step_s < 200e-6, "{}", report.master_overhead_per_step_s);
+    assert!(
+        report.master_overhead_per_step_s < 200e-6,
+        "{}",
+        report.master_overhead_per_step_s
+    );
 }

@@ -6,10 +6,17 @@ use std::sync::OnceLock;
 
 /// The workspace root.
 pub fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").canonicalize().unwrap()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
 }
 
-const NEEDED: [&str; 3] = ["OscillatorMass.fmu", "OscillatorSpring.fmu", "BouncingBall.fmu"];
+const NEEDED: [&str; 3] = [
+    "OscillatorMass.fmu",
+    "OscillatorSpring.fmu",
+    "BouncingBall.fmu",
+];
 
 fn has_all(dir: &Path) -> bool {
     NEEDED.iter().all(|f| dir.join(f).is_file())
@@ -30,29 +37,48 @@ pub fn fmu_dir() -> &'static Path {
             candidates.push(PathBuf::from(d).join("fmu"));
         }
         candidates.push(workspace().join("target/fmu"));
-        let own = workspace().join("target/master-test-fmus");
+        let target = std::env::var_os("CARGO_TARGET_DIR")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| workspace().join("target"));
+        let own = target.join("master-test-fmus");
         candidates.push(own.join("fmu"));
         if let Some(d) = candidates.iter().find(|d| has_all(d)) {
             return d.clone();
         }
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        eprintln!("building the example FMUs into {} (cargo xtask package)", own.display());
+        eprintln!(
+            "building the example FMUs into {} (cargo xtask package)",
+            own.display()
+        );
         let status = Command::new(cargo)
             .current_dir(workspace())
             .env("CARGO_TARGET_DIR", &own)
-            .args(["run", "--quiet", "--release", "-p", "xtask", "--", "package"])
+            .args([
+                "run",
+                "--quiet",
+                "--release",
+                "-p",
+                "xtask",
+                "--",
+                "package",
+            ])
             .status()
             .expect("run cargo xtask package");
         assert!(status.success(), "cargo xtask package failed");
         let dir = own.join("fmu");
-        assert!(has_all(&dir), "cargo xtask package did not produce {NEEDED:?} in {}", dir.display());
+        assert!(
+            has_all(&dir),
+            "cargo xtask package did not produce {NEEDED:?} in {}",
+            dir.display()
+        );
         dir
     })
 }
 
-/// A fresh scratch directory under the system temp dir.
+/// A fresh scratch directory under Cargo's per-target temporary directory (left in place for
+/// inspection; each run starts it afresh).
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("master-it-{}-{name}", std::process::id()));
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("master-it-{name}"));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
