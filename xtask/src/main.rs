@@ -8,7 +8,9 @@
 
 mod fmus;
 mod header;
+mod metrics;
 mod package;
+mod run;
 mod test;
 
 use std::process::ExitCode;
@@ -24,6 +26,7 @@ fn main() -> ExitCode {
         Some("package") => package::package(args.get(1).map(String::as_str)).map(|_| ()),
         Some("test") => test::test(),
         Some("docs") => package::write_docs(),
+        Some("run") => run::run_cli(&args[1..]),
         Some("header") => {
             let out = package::target_dir()
                 .join("include")

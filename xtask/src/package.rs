@@ -60,9 +60,9 @@ fn build_cdylib(f: &FmuCrate) -> Result<PathBuf, String> {
 
 /// Assemble the FMU file contents (binary built elsewhere).
 pub fn contents(f: &FmuCrate, so: &Path) -> Result<FmuContents, String> {
-    let id = f.info.model_identifier;
+    let id = &f.model_identifier;
     let mut c = FmuContents::default();
-    c.add("modelDescription.xml", (f.describe)()?.into_bytes())?;
+    c.add("modelDescription.xml", f.xml.clone().into_bytes())?;
     c.add(
         &format!("binaries/linux64/{id}.so"),
         std::fs::read(so).map_err(|e| format!("{}: {e}", so.display()))?,
@@ -78,8 +78,8 @@ pub fn contents(f: &FmuCrate, so: &Path) -> Result<FmuContents, String> {
             std::fs::read(&dll).map_err(|e| e.to_string())?,
         )?;
     }
-    c.add("documentation/variables.md", (f.docs)().into_bytes())?;
-    for r in f.resources {
+    c.add("documentation/variables.md", f.docs.clone().into_bytes())?;
+    for r in &f.resources {
         let src = root().join(r);
         let rel = r.strip_prefix("data/").unwrap_or(r);
         if src.is_dir() {
@@ -97,13 +97,13 @@ pub fn contents(f: &FmuCrate, so: &Path) -> Result<FmuContents, String> {
 pub fn package(only: Option<&str>) -> Result<Vec<PathBuf>, String> {
     let out_dir = target_dir().join("fmu");
     let mut written = Vec::new();
-    for f in crate::fmus::all() {
-        if only.is_some_and(|o| o != f.info.model_identifier && o != f.package) {
+    for f in crate::fmus::all()? {
+        if only.is_some_and(|o| o != f.model_identifier && o != f.package) {
             continue;
         }
         let so = build_cdylib(&f)?;
         let c = contents(&f, &so)?;
-        let path = out_dir.join(format!("{}.fmu", f.info.model_identifier));
+        let path = out_dir.join(format!("{}.fmu", f.model_identifier));
         build_fmu_pack::write_fmu(&c, &path)?;
         println!("packaged {}", path.display());
         written.push(path);
@@ -116,15 +116,15 @@ pub fn docs_path(f: &FmuCrate) -> PathBuf {
     root()
         .join("docs")
         .join("variables")
-        .join(format!("{}.md", f.info.model_identifier))
+        .join(format!("{}.md", f.model_identifier))
 }
 
 /// `cargo xtask docs`: regenerate `docs/variables/<Name>.md` for every product FMU.
 pub fn write_docs() -> Result<(), String> {
-    for f in crate::fmus::all().into_iter().filter(|f| !f.example) {
+    for f in crate::fmus::all()?.into_iter().filter(|f| !f.example) {
         let p = docs_path(&f);
         std::fs::create_dir_all(p.parent().expect("docs dir")).map_err(|e| e.to_string())?;
-        std::fs::write(&p, (f.docs)()).map_err(|e| format!("{}: {e}", p.display()))?;
+        std::fs::write(&p, &f.docs).map_err(|e| format!("{}: {e}", p.display()))?;
         println!("wrote {}", p.display());
     }
     Ok(())
@@ -132,10 +132,10 @@ pub fn write_docs() -> Result<(), String> {
 
 /// Fail when a committed variable table differs from the generated one.
 pub fn check_docs() -> Result<(), String> {
-    for f in crate::fmus::all().into_iter().filter(|f| !f.example) {
+    for f in crate::fmus::all()?.into_iter().filter(|f| !f.example) {
         let p = docs_path(&f);
         let have = std::fs::read_to_string(&p).unwrap_or_default();
-        if have != (f.docs)() {
+        if have != f.docs {
             return Err(format!(
                 "{} is out of date: run `cargo xtask docs` and commit",
                 p.display()

@@ -72,9 +72,10 @@ impl ModelDescription<'_> {
         for var in self.variables {
             if let Some(u) = var.unit
                 && let Some(d) = units::find(u)
-                    && !v.iter().any(|x| x.name == d.name) {
-                        v.push(d);
-                    }
+                && !v.iter().any(|x| x.name == d.name)
+            {
+                v.push(d);
+            }
         }
         v.sort_by(|a, b| a.name.cmp(b.name));
         v
