@@ -35,13 +35,13 @@ pub mod vr {
     pub const SPOILER: u32 = 5;
     /// `cmd.flap`.
     pub const FLAP: u32 = 6;
-    /// `eng.1.throttle`.
+    /// `eng[1].throttle`.
     pub const THROTTLE1: u32 = 7;
-    /// `eng.2.throttle`.
+    /// `eng[2].throttle`.
     pub const THROTTLE2: u32 = 8;
-    /// `eng.1.reverse`.
+    /// `eng[1].reverse`.
     pub const REVERSE1: u32 = 9;
-    /// `eng.2.reverse`.
+    /// `eng[2].reverse`.
     pub const REVERSE2: u32 = 10;
     /// `brake.left`.
     pub const BRAKE_LEFT: u32 = 11;
@@ -308,25 +308,25 @@ pub const VARIABLES: &[VarSpec] = &[
     .display("deg"),
     // Engine commands (FlightControl → Airframe).
     cmd(
-        "eng.1.throttle",
+        "eng[1].throttle",
         vr::THROTTLE1,
         "1",
         "Throttle of engine 1, 0 idle .. 1 take-off thrust",
     ),
     cmd(
-        "eng.2.throttle",
+        "eng[2].throttle",
         vr::THROTTLE2,
         "1",
         "Throttle of engine 2, 0 idle .. 1 take-off thrust",
     ),
     cmd(
-        "eng.1.reverse",
+        "eng[1].reverse",
         vr::REVERSE1,
         "1",
         "Thrust-reverser deployment of engine 1, 0..1",
     ),
     cmd(
-        "eng.2.reverse",
+        "eng[2].reverse",
         vr::REVERSE2,
         "1",
         "Thrust-reverser deployment of engine 2, 0..1",

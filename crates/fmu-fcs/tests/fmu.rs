@@ -58,7 +58,7 @@ fn model_description_is_ok() {
     assert!(xml.contains("name=\"FlightState\""));
     for n in [
         "cmd.elevator",
-        "eng.1.throttle",
+        "eng[1].throttle",
         "steer.cmd",
         "gear.down",
         "fms.state",
@@ -97,10 +97,10 @@ fn cruise_inputs_start_in_cruise_and_commands_stay_bounded() {
         "cmd.rudder",
         "cmd.spoiler",
         "cmd.flap",
-        "eng.1.throttle",
-        "eng.2.throttle",
-        "eng.1.reverse",
-        "eng.2.reverse",
+        "eng[1].throttle",
+        "eng[2].throttle",
+        "eng[1].reverse",
+        "eng[2].reverse",
         "brake.left",
         "brake.right",
         "steer.cmd",
@@ -125,14 +125,14 @@ fn cruise_inputs_start_in_cruise_and_commands_stay_bounded() {
             assert!(h.real(n).abs() <= 30f64.to_radians(), "{n} = {}", h.real(n));
         }
         for n in [
-            "eng.1.throttle",
-            "eng.2.throttle",
+            "eng[1].throttle",
+            "eng[2].throttle",
             "brake.left",
             "brake.right",
         ] {
             assert!((0.0..=1.0).contains(&h.real(n)), "{n}");
         }
-        assert_eq!(h.real("eng.1.reverse"), 0.0);
+        assert_eq!(h.real("eng[1].reverse"), 0.0);
         assert_eq!(h.real("cmd.spoiler"), 0.0);
         assert_eq!(h.int("fms.state"), FlightState::CR as i32);
         assert!(h.real("fms.phi_cmd").abs() <= 45f64.to_radians());
@@ -152,7 +152,7 @@ fn ticks_do_not_depend_on_the_communication_step() {
         }
         (
             h.real("cmd.elevator"),
-            h.real("eng.1.throttle"),
+            h.real("eng[1].throttle"),
             h.real("fms.t_ref"),
         )
     };
@@ -210,7 +210,7 @@ fn reset_reproduces_bit_for_bit() {
             h.step(0.05).unwrap();
             v.push(h.real("cmd.elevator").to_bits());
             v.push(h.real("cmd.aileron.left").to_bits());
-            v.push(h.real("eng.1.throttle").to_bits());
+            v.push(h.real("eng[1].throttle").to_bits());
         }
         v
     };
