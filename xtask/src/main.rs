@@ -4,6 +4,7 @@
 //! - `test`: everything CI runs (cargo tests, packaging, Python importers);
 //! - `run <scenario>`: run a scenario through the co-simulation master;
 //! - `bench`: criterion benchmarks;
+//! - `soak`: Valgrind memcheck, 1,000 runs of 10 s per FMU;
 //! - `docs`: regenerate `docs/variables/<Name>.md` from the variable tables.
 
 mod fmus;
@@ -11,6 +12,7 @@ mod header;
 mod metrics;
 mod package;
 mod run;
+mod soak;
 mod test;
 
 use std::process::ExitCode;
@@ -27,6 +29,7 @@ fn main() -> ExitCode {
         Some("test") => test::test(),
         Some("docs") => package::write_docs(),
         Some("run") => run::run_cli(&args[1..]),
+        Some("soak") => package::package(None).and_then(|_| soak::memcheck(1000, 10.0)),
         Some("header") => {
             let out = package::target_dir()
                 .join("include")

@@ -2,11 +2,12 @@
 //!
 //! 1. `cargo test --workspace --release` (unit, model, integration tests);
 //! 2. `cargo xtask package` (all FMUs into `target/fmu/`);
-//! 3. a Python venv under `target/venv` with the pinned importers of
+//! 3. Valgrind memcheck of every FMU (3 runs each; `cargo xtask soak` does 1,000);
+//! 4. a Python venv under `target/venv` with the pinned importers of
 //!    `tests/python/requirements.txt` (fmpy, libcosimpy, pytest);
-//! 4. the C header check: our generated header and the official FMI 2.0 headers
+//! 5. the C header check: our generated header and the official FMI 2.0 headers
 //!    (from the installed fmpy) compiled together;
-//! 5. `pytest tests/python` (conformance of every FMU, importer cross-runs).
+//! 6. `pytest tests/python` (conformance of every FMU, importer cross-runs).
 
 use crate::package::{root, target_dir};
 use std::path::{Path, PathBuf};
@@ -94,6 +95,7 @@ pub fn test() -> Result<(), String> {
         .args(["test", "--workspace", "--release"]))?;
     crate::package::check_docs()?;
     crate::package::package(None)?;
+    crate::soak::memcheck(3, 2.0)?;
     let py = venv()?;
     c_header_check(&py)?;
     run(Command::new(&py)

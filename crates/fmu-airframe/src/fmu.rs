@@ -30,9 +30,7 @@ use crate::aircraft::Aircraft;
 use crate::model::Airframe;
 use crate::sensors::Outputs;
 use crate::trim::TrimTarget;
-use crate::variables::{
-    ENUMERATIONS, VARIABLES, bvr, earth, ground_effect, ivr, mode, svr, vr,
-};
+use crate::variables::{ENUMERATIONS, VARIABLES, bvr, earth, ground_effect, ivr, mode, svr, vr};
 
 /// Vehicles found in the resources: folder name and the loaded data or the load error.
 type Catalogue = Arc<Vec<(String, Result<Arc<Aircraft>, String>)>>;
@@ -263,16 +261,9 @@ impl Sim {
         for (i, x) in c.reverse.iter_mut().enumerate() {
             *x = rev[i.min(1)];
         }
-        self.af.external.force = Vec3::new(
-            r(v, vr::GEAR_FX),
-            r(v, vr::GEAR_FY),
-            r(v, vr::GEAR_FZ),
-        );
-        self.af.external.moment = Vec3::new(
-            r(v, vr::GEAR_ML),
-            r(v, vr::GEAR_MM),
-            r(v, vr::GEAR_MN),
-        );
+        self.af.external.force = Vec3::new(r(v, vr::GEAR_FX), r(v, vr::GEAR_FY), r(v, vr::GEAR_FZ));
+        self.af.external.moment =
+            Vec3::new(r(v, vr::GEAR_ML), r(v, vr::GEAR_MM), r(v, vr::GEAR_MN));
         self.af.wind_ned = Vec3::new(r(v, vr::WIND_N), r(v, vr::WIND_E), r(v, vr::WIND_D));
     }
 
@@ -459,10 +450,10 @@ impl Snapshot for AirframeFmu {
         }
         let mut cfg = Config::default();
         cfg.load(input)?;
-        let mut sim = Box::new(
-            self.build(&cfg)
-                .map_err(|_| SnapshotError::Invalid("aircraft of the saved state not available"))?,
-        );
+        let mut sim =
+            Box::new(self.build(&cfg).map_err(|_| {
+                SnapshotError::Invalid("aircraft of the saved state not available")
+            })?);
         // `build` sized the engine and tank vectors of the vehicle: the length checks apply.
         sim.af.state.load(input)?;
         self.sim = Some(sim);

@@ -22,13 +22,13 @@ pub mod vr {
     pub const SURF_SPOILER: u32 = 5;
     /// `surface.flap`.
     pub const SURF_FLAP: u32 = 6;
-    /// `eng.1.throttle`.
+    /// `eng[1].throttle`.
     pub const ENG1_THROTTLE: u32 = 7;
-    /// `eng.2.throttle`.
+    /// `eng[2].throttle`.
     pub const ENG2_THROTTLE: u32 = 8;
-    /// `eng.1.reverse`.
+    /// `eng[1].reverse`.
     pub const ENG1_REVERSE: u32 = 9;
-    /// `eng.2.reverse`.
+    /// `eng[2].reverse`.
     pub const ENG2_REVERSE: u32 = 10;
     /// `gear.position`.
     pub const GEAR_POSITION: u32 = 11;
@@ -148,13 +148,13 @@ pub mod vr {
     pub const FUEL_MASS: u32 = 68;
     /// `fuel.flow`.
     pub const FUEL_FLOW: u32 = 69;
-    /// `eng.1.thrust`.
+    /// `eng[1].thrust`.
     pub const ENG1_THRUST: u32 = 70;
-    /// `eng.2.thrust`.
+    /// `eng[2].thrust`.
     pub const ENG2_THRUST: u32 = 71;
-    /// `eng.1.n1`.
+    /// `eng[1].n1`.
     pub const ENG1_N1: u32 = 72;
-    /// `eng.2.n1`.
+    /// `eng[2].n1`.
     pub const ENG2_N1: u32 = 73;
     /// `ecef.x`.
     pub const ECEF_X: u32 = 74;
@@ -341,28 +341,28 @@ pub const VARIABLES: &[VarSpec] = &[
         .unit("rad")
         .display("deg")
         .describe("Flap position, TE down positive"),
-    VarSpec::real("eng.1.throttle", vr::ENG1_THROTTLE)
+    VarSpec::real("eng[1].throttle", vr::ENG1_THROTTLE)
         .input()
         .start_real(0.0)
         .range(0.0, 1.0)
         .unit("1")
         .display("%")
         .describe("Engine 1 throttle, idle 0 to take-off 1 (added to the trim throttle when init.inputs_relative_to_trim)"),
-    VarSpec::real("eng.2.throttle", vr::ENG2_THROTTLE)
+    VarSpec::real("eng[2].throttle", vr::ENG2_THROTTLE)
         .input()
         .start_real(0.0)
         .range(0.0, 1.0)
         .unit("1")
         .display("%")
         .describe("Engine 2 throttle, idle 0 to take-off 1 (added to the trim throttle when init.inputs_relative_to_trim)"),
-    VarSpec::real("eng.1.reverse", vr::ENG1_REVERSE)
+    VarSpec::real("eng[1].reverse", vr::ENG1_REVERSE)
         .input()
         .start_real(0.0)
         .range(0.0, 1.0)
         .unit("1")
         .display("%")
         .describe("Engine 1 reverser command, 0 stowed to 1 deployed"),
-    VarSpec::real("eng.2.reverse", vr::ENG2_REVERSE)
+    VarSpec::real("eng[2].reverse", vr::ENG2_REVERSE)
         .input()
         .start_real(0.0)
         .range(0.0, 1.0)
@@ -727,25 +727,25 @@ pub const VARIABLES: &[VarSpec] = &[
         .unit("kg/s")
         .display("kg/h")
         .describe("Total fuel flow"),
-    VarSpec::real("eng.1.thrust", vr::ENG1_THRUST)
+    VarSpec::real("eng[1].thrust", vr::ENG1_THRUST)
         .output()
         .no_feedthrough()
         .unit("N")
         .display("kN")
         .describe("Engine 1 net thrust"),
-    VarSpec::real("eng.2.thrust", vr::ENG2_THRUST)
+    VarSpec::real("eng[2].thrust", vr::ENG2_THRUST)
         .output()
         .no_feedthrough()
         .unit("N")
         .display("kN")
         .describe("Engine 2 net thrust"),
-    VarSpec::real("eng.1.n1", vr::ENG1_N1)
+    VarSpec::real("eng[1].n1", vr::ENG1_N1)
         .output()
         .no_feedthrough()
         .unit("1")
         .display("%")
         .describe("Engine 1 fan speed N1 (fraction of 100 %)"),
-    VarSpec::real("eng.2.n1", vr::ENG2_N1)
+    VarSpec::real("eng[2].n1", vr::ENG2_N1)
         .output()
         .no_feedthrough()
         .unit("1")
@@ -995,7 +995,7 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::boolean("init.inputs_relative_to_trim", bvr::INPUTS_RELATIVE_TO_TRIM)
         .parameter()
         .start_bool(true)
-        .describe("Trim mode only: surface.elevator and eng.N.throttle are added to the trim values (unconnected inputs keep the trim); false when the FCS sends absolute positions"),
+        .describe("Trim mode only: surface.elevator and eng[N].throttle are added to the trim values (unconnected inputs keep the trim); false when the FCS sends absolute positions"),
     VarSpec::boolean("aero.damping_inertial_rates", bvr::DAMPING_INERTIAL_RATES)
         .parameter()
         .start_bool(false)
@@ -1020,9 +1020,21 @@ pub const ENUMERATIONS: &[EnumType] = &[
         name: "EarthModel",
         description: "Earth model",
         items: &[
-            item("wgs84_rotating", earth::WGS84_ROTATING, "WGS-84 ellipsoid, rotating, J2 gravity"),
-            item("round_rotating", earth::ROUND_ROTATING, "Sphere, rotating, inverse-square gravity"),
-            item("round_nonrotating", earth::ROUND_NONROTATING, "Sphere, not rotating, inverse-square gravity"),
+            item(
+                "wgs84_rotating",
+                earth::WGS84_ROTATING,
+                "WGS-84 ellipsoid, rotating, J2 gravity",
+            ),
+            item(
+                "round_rotating",
+                earth::ROUND_ROTATING,
+                "Sphere, rotating, inverse-square gravity",
+            ),
+            item(
+                "round_nonrotating",
+                earth::ROUND_NONROTATING,
+                "Sphere, not rotating, inverse-square gravity",
+            ),
             item("flat", earth::FLAT, "Flat, non-rotating, constant gravity"),
         ],
     },
@@ -1030,9 +1042,21 @@ pub const ENUMERATIONS: &[EnumType] = &[
         name: "InitMode",
         description: "How the state is initialised",
         items: &[
-            item("trim_flight", mode::TRIM_FLIGHT, "Trim in steady straight flight at init.lat/lon/alt/tas/heading/gamma/mass"),
-            item("runway_rest", mode::RUNWAY_REST, "At rest on the runway at init.runway_x, engines idle"),
-            item("free_state", mode::FREE_STATE, "Position init.lat/lon/alt, body velocity init.u/v/w, Euler init.phi/theta/psi, rates init.p/q/r"),
+            item(
+                "trim_flight",
+                mode::TRIM_FLIGHT,
+                "Trim in steady straight flight at init.lat/lon/alt/tas/heading/gamma/mass",
+            ),
+            item(
+                "runway_rest",
+                mode::RUNWAY_REST,
+                "At rest on the runway at init.runway_x, engines idle",
+            ),
+            item(
+                "free_state",
+                mode::FREE_STATE,
+                "Position init.lat/lon/alt, body velocity init.u/v/w, Euler init.phi/theta/psi, rates init.p/q/r",
+            ),
         ],
     },
     EnumType {
@@ -1041,8 +1065,16 @@ pub const ENUMERATIONS: &[EnumType] = &[
         items: &[
             item("data", ground_effect::DATA, "As in aero.toml"),
             item("none", ground_effect::NONE, "No ground effect"),
-            item("wieselsberger", ground_effect::WIESELSBERGER, "Wieselsberger"),
-            item("phillips_hunsaker", ground_effect::PHILLIPS_HUNSAKER, "Phillips & Hunsaker"),
+            item(
+                "wieselsberger",
+                ground_effect::WIESELSBERGER,
+                "Wieselsberger",
+            ),
+            item(
+                "phillips_hunsaker",
+                ground_effect::PHILLIPS_HUNSAKER,
+                "Phillips & Hunsaker",
+            ),
             item("mccormick", ground_effect::MCCORMICK, "McCormick"),
         ],
     },

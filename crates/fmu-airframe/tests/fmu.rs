@@ -147,7 +147,10 @@ fn bad_parameters_give_clear_errors() {
     let mut h = harness();
     h.set_string("aircraft", "b747").unwrap();
     let e = h.init(0.0, None).unwrap_err();
-    assert!(e.contains("unknown aircraft `b747`") && e.contains("a320"), "{e}");
+    assert!(
+        e.contains("unknown aircraft `b747`") && e.contains("a320"),
+        "{e}"
+    );
 
     let mut h = harness();
     h.set_real("init.mass", 1.0).unwrap();
@@ -163,7 +166,7 @@ fn bad_parameters_give_clear_errors() {
     let mut h = harness();
     assert!(h.set_real("init.mass", -5.0).is_err());
     h.init(0.0, None).unwrap();
-    assert!(h.set_real("eng.1.throttle", 1.5).is_err());
+    assert!(h.set_real("eng[1].throttle", 1.5).is_err());
 }
 
 fn fresh(values: &mut Values) -> AirframeFmu {

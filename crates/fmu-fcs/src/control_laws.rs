@@ -98,6 +98,10 @@ impl PitchLoop {
     }
 }
 
+/// Margin of the bank demand inside the bank limit (rad): the residual settling of the
+/// roll loop stays below the limit.
+pub const BANK_MARGIN: f64 = 0.5 * DEG;
+
 /// Roll-attitude hold: `δa = k(q̄)·[Kφ(φc−φ) + Ki∫(φc−φ) − Kp p]` (positive rolls right).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RollLoop {
@@ -109,6 +113,12 @@ pub struct RollLoop {
     pub limit: f64,
     /// Last differential aileron command (rad, positive: left TE down, right TE up).
     pub out: f64,
+    /// Bank limit (rad): the bank demand is kept inside ±`phi_max` − `t_lead`·p while
+    /// the aircraft rolls towards the limit (roll-rate-aware limiting, no overshoot of
+    /// the limit by the stored roll rate).
+    pub phi_max: f64,
+    /// Lead time of the rate-aware bank limit (s).
+    pub t_lead: f64,
 }
 impl_snapshot!(RollLoop { pi, out });
 
@@ -121,6 +131,8 @@ impl Default for RollLoop {
             pi,
             limit: 25.0 * DEG,
             out: 0.0,
+            phi_max: 45.0 * DEG,
+            t_lead: 1.0,
         }
     }
 }
@@ -131,8 +143,27 @@ impl RollLoop {
     pub fn step(&mut self, phi_c: f64, p_c: f64, phi: f64, p: f64, k: f64, dt: f64) -> f64 {
         self.pi.min = -self.limit / k;
         self.pi.max = self.limit / k;
-        // The bank command is rate-limited upstream (course hold, modes).
+        // The bank command is rate-limited upstream (course hold, modes). Near the bank
+        // limit the demand is reduced by the roll rate towards it.
+        let edge = self.phi_max - BANK_MARGIN;
+        let hi = edge - self.t_lead * p.max(0.0);
+        let lo = -edge - self.t_lead * p.min(0.0);
+        let phi_c = if phi_c > hi {
+            hi
+        } else if phi_c < lo {
+            lo
+        } else {
+            phi_c
+        };
+        // The integrator only trims steady bank errors (spiral mode, asymmetry): while the
+        // bank command moves it holds, so the aileron that sustains the roll rate does
+        // not wind it up and the bank does not overshoot the end of a bank ramp.
+        let band = self.pi.band;
+        if p_c.abs() > 0.1 * DEG {
+            self.pi.band = 0.0;
+        }
         let u = self.pi.step(phi_c - phi, -self.k_p * (p - p_c), dt);
+        self.pi.band = band;
         self.out = clamp(k * u, -self.limit, self.limit);
         self.out
     }
@@ -150,6 +181,10 @@ pub struct CourseHold {
     pub phi_max: f64,
     /// Bank-command rate limiter (rad/s).
     pub rate: RateLimiter,
+    /// Deceleration of the bank command towards the bank limit (rad/s²): the command
+    /// rate towards ±φmax is at most √(2·a·(φmax − |φc|)), so the command arrives at
+    /// the limit with zero rate and the roll loop does not overshoot it.
+    pub decel: f64,
 }
 impl_snapshot!(CourseHold { rate });
 
@@ -159,6 +194,7 @@ impl Default for CourseHold {
             tau: 10.0,
             phi_max: 45.0 * DEG,
             rate: RateLimiter::new(5.0 * DEG),
+            decel: 2.0 * DEG,
         }
     }
 }
@@ -170,7 +206,22 @@ impl CourseHold {
         let k = clamp(v.max(20.0) / (G0 * self.tau), 0.3, 3.0);
         let phi_c = clamp(k * wrap_pi(chi_c - chi), -self.phi_max, self.phi_max);
         let prev = self.rate.y;
-        let y = self.rate.step(phi_c, dt);
+        // Soft arrival at the bank limit (roll-rate-aware limiting).
+        let room = (self.phi_max - prev.abs()).max(0.0);
+        let soft = (2.0 * self.decel * room).sqrt();
+        let mut lim = RateLimiter {
+            rise: self.rate.rise,
+            fall: self.rate.fall,
+            y: prev,
+        };
+        if prev >= 0.0 {
+            lim.rise = lim.rise.min(soft);
+        }
+        if prev <= 0.0 {
+            lim.fall = lim.fall.min(soft);
+        }
+        let y = lim.step(phi_c, dt);
+        self.rate.y = y;
         (y, if dt > 0.0 { (y - prev) / dt } else { 0.0 })
     }
 }
@@ -526,14 +577,14 @@ mod tests {
             }
         }
         println!(
-            "course 45°: max bank {:.1}°, course overshoot {:.2}°, settle(1°) {:.1} s, final err {:.3}°",
+            "course 45°: max bank {:.3}°, course overshoot {:.2}°, settle(1°) {:.1} s, final err {:.3}°",
             max_phi / DEG,
             (max_chi - cmd) / DEG,
             t_settle,
             (plant.chi - cmd) / DEG
         );
-        // The command is limited to ±45°; the bank itself may overshoot it by a few degrees.
-        assert!(max_phi <= 45.0 * DEG + 2.5 * DEG);
+        // The command is limited to ±45° and arrives there with zero rate: the bank stays inside.
+        assert!(max_phi <= 45.0 * DEG, "max bank {}", max_phi / DEG);
         assert!(max_chi - cmd < 3.0 * DEG);
         assert!(t_settle < 90.0);
         assert!((plant.chi - cmd).abs() < 0.05 * DEG);

@@ -318,6 +318,7 @@ impl Fcs {
             ..Default::default()
         };
         st.course.phi_max = params.phi_max;
+        st.roll.phi_max = params.phi_max;
         st.takeoff.vr = params.vr;
         st.takeoff.v2 = params.v2;
         st.tracker = Tracker::new(0.0);

@@ -281,3 +281,95 @@ fn out_of_range_inputs_are_refused() {
     let mut h = harness();
     assert!(h.set_real("att.theta", 2.0).is_err());
 }
+
+/// A copy of the city-pair mission with a 5 s ramp-up and a 60 s taxi, in a temporary
+/// resources folder.
+fn short_ground_mission(tag: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("fcs-short-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("missions")).unwrap();
+    let text = std::fs::read_to_string(resources().join("missions/city-pair.toml")).unwrap();
+    let mut n = 0;
+    let out: Vec<String> = text
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("duration_s") {
+                n += 1;
+                match n {
+                    1 => return "duration_s = 5.0".into(),
+                    2 => return "duration_s = 60.0".into(),
+                    _ => {}
+                }
+            }
+            l.to_string()
+        })
+        .collect();
+    std::fs::write(dir.join("missions/short.toml"), out.join("\n")).unwrap();
+    dir
+}
+
+/// Drive a ground run along the planned track: the aircraft follows the speed command
+/// until `v_stop` (then brakes to a stop at 3 m/s²). Returns (terminated, finished, t).
+fn ground_run(stop_when_finished: bool, tag: &str) -> (bool, bool, f64, Vec<i32>) {
+    let dir = short_ground_mission(tag);
+    let m = fmu_fcs::mission::load(&dir.join("missions/short.toml")).unwrap();
+    let traj = fmu_fcs::Fcs::new(&m, Default::default()).traj;
+    let mut h = Harness::<FlightControl>::new(Some(dir.clone())).unwrap();
+    h.set_string("mission", "short").unwrap();
+    h.set_int("mode", 2).unwrap();
+    h.set_bool("stop_when_finished", stop_when_finished).unwrap();
+    h.init(0.0, None).unwrap();
+    let (mut s, mut gs) = (0.0f64, 0.0f64);
+    let dt = 0.1;
+    let mut states = vec![h.int("fms.state")];
+    let mut rejected = false;
+    for _ in 0..20_000 {
+        // Point-mass ground run: accelerate at 2 m/s² with throttle, brake at 3 m/s².
+        let thr = h.real("eng[1].throttle");
+        let brk = h.real("brake.left");
+        let a = if brk > 0.5 || rejected { -3.0 } else { 2.0 * thr - 0.2 };
+        gs = (gs + a * dt).max(0.0);
+        if h.int("fms.state") == FlightState::TO as i32 && gs > 60.0 {
+            rejected = true;
+        }
+        s += gs * dt;
+        let p = traj.position_at(s);
+        let chi = traj.course_at(s);
+        for (n, x) in [
+            ("nav.lat", p.lat),
+            ("nav.lon", p.lon),
+            ("nav.gs", gs),
+            ("air.tas", gs),
+            ("air.cas", gs),
+            ("att.psi", chi),
+            ("nav.track", chi),
+            ("nav.vn", gs * chi.cos()),
+            ("nav.ve", gs * chi.sin()),
+        ] {
+            h.set_real(n, x).unwrap();
+        }
+        let terminated = h.step(dt).unwrap();
+        let st = h.int("fms.state");
+        if *states.last().unwrap() != st {
+            states.push(st);
+        }
+        if terminated || (h.boolean("fms.finished") && !stop_when_finished && h.time() > 400.0) {
+            std::fs::remove_dir_all(&dir).ok();
+            return (terminated, h.boolean("fms.finished"), h.time(), states);
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    (false, h.boolean("fms.finished"), h.time(), states)
+}
+
+#[test]
+fn rejected_takeoff_finishes_and_terminates_when_asked() {
+    let (terminated, finished, t, states) = ground_run(true, "stop");
+    println!("RTO run: states {states:?}, finished at {t:.1} s");
+    assert_eq!(
+        &states[..3],
+        &[FlightState::RU as i32, FlightState::TA as i32, FlightState::TO as i32]
+    );
+    assert!(finished && terminated, "t = {t}");
+    let (terminated, finished, _, _) = ground_run(false, "go-on");
+    assert!(finished && !terminated);
+}
