@@ -5,8 +5,24 @@
 use crate::package::{root, target_dir};
 use std::process::Command;
 
+/// Make sure valgrind is there (Debian package `valgrind`; installed with apt when missing).
+fn ensure_valgrind() -> Result<(), String> {
+    let have = Command::new("valgrind").arg("--version").output().is_ok_and(|o| o.status.success());
+    if have {
+        return Ok(());
+    }
+    println!("valgrind missing: installing the Debian package");
+    let ok = Command::new("apt-get")
+        .args(["install", "-y", "-q", "valgrind"])
+        .env("DEBIAN_FRONTEND", "noninteractive")
+        .status()
+        .is_ok_and(|s| s.success());
+    if ok { Ok(()) } else { Err("valgrind is not installed and `apt-get install valgrind` failed".into()) }
+}
+
 /// Run the soak driver under memcheck for every packaged FMU.
 pub fn memcheck(count: usize, seconds: f64) -> Result<(), String> {
+    ensure_valgrind()?;
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let st = Command::new(cargo)
         .current_dir(root())

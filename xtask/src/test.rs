@@ -1,7 +1,8 @@
 //! `cargo xtask test`: everything CI runs, in order, stopping at the first failure.
 //!
-//! 1. `cargo test --workspace --release` (unit, model, integration tests);
-//! 2. `cargo xtask package` (all FMUs into `target/fmu/`);
+//! 1. `cargo xtask package` (all FMUs into `target/fmu/`; the generated
+//!    variable docs in `docs/variables/` must be up to date);
+//! 2. `cargo test --workspace --release` (unit, model, integration tests);
 //! 3. Valgrind memcheck of every FMU (3 runs each; `cargo xtask soak` does 1,000);
 //! 4. a Python venv under `target/venv` with the pinned importers of
 //!    `tests/python/requirements.txt` (fmpy, libcosimpy, pytest);

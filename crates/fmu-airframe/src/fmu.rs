@@ -212,7 +212,7 @@ impl AirframeFmu {
                 ))
             })?;
         let dt = r(v, vr::SOLVER_DT);
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             return Err(err(format!("Airframe: solver.dt = {dt} s must be > 0")));
         }
         Ok(Config {

@@ -4,6 +4,8 @@
 //! [`ivr`], Booleans in [`bvr`], Strings in [`svr`]. Every output is computed from the
 //! state at the end of the step with the inputs held over it (no direct feed-through).
 
+use std::f64::consts::{FRAC_PI_2, TAU};
+
 use build_fmu::{EnumItem, EnumType, VarSpec};
 
 /// Value references of the Real variables.
@@ -811,14 +813,14 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::real("init.lat", vr::INIT_LAT)
         .parameter()
         .start_real(0.8639379797371931)
-        .range(-1.5707963267948966, 1.5707963267948966)
+        .range(-FRAC_PI_2, FRAC_PI_2)
         .unit("rad")
         .display("deg")
         .describe("Initial geodetic latitude (trim and free-state modes)"),
     VarSpec::real("init.lon", vr::INIT_LON)
         .parameter()
         .start_real(0.13962634015954636)
-        .range(-6.283185307179586, 6.283185307179586)
+        .range(-TAU, TAU)
         .unit("rad")
         .display("deg")
         .describe("Initial longitude (trim and free-state modes)"),
@@ -839,7 +841,7 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::real("init.heading", vr::INIT_HEADING)
         .parameter()
         .start_real(0.0)
-        .range(-6.283185307179586, 6.283185307179586)
+        .range(-TAU, TAU)
         .unit("rad")
         .display("deg")
         .describe("Trim true heading"),
@@ -881,21 +883,21 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::real("init.phi", vr::INIT_PHI)
         .parameter()
         .start_real(0.0)
-        .range(-6.283185307179586, 6.283185307179586)
+        .range(-TAU, TAU)
         .unit("rad")
         .display("deg")
         .describe("Free state: Euler angle relative to NED, roll"),
     VarSpec::real("init.theta", vr::INIT_THETA)
         .parameter()
         .start_real(0.0)
-        .range(-6.283185307179586, 6.283185307179586)
+        .range(-TAU, TAU)
         .unit("rad")
         .display("deg")
         .describe("Free state: Euler angle relative to NED, pitch"),
     VarSpec::real("init.psi", vr::INIT_PSI)
         .parameter()
         .start_real(0.0)
-        .range(-6.283185307179586, 6.283185307179586)
+        .range(-TAU, TAU)
         .unit("rad")
         .display("deg")
         .describe("Free state: Euler angle relative to NED, yaw"),
@@ -923,14 +925,14 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::real("runway.lat", vr::RUNWAY_LAT)
         .parameter()
         .start_real(0.8734506001192153)
-        .range(-1.5707963267948966, 1.5707963267948966)
+        .range(-FRAC_PI_2, FRAC_PI_2)
         .unit("rad")
         .display("deg")
         .describe("Runway threshold latitude (default EDDF 25C)"),
     VarSpec::real("runway.lon", vr::RUNWAY_LON)
         .parameter()
         .start_real(0.1498702884047393)
-        .range(-6.283185307179586, 6.283185307179586)
+        .range(-TAU, TAU)
         .unit("rad")
         .display("deg")
         .describe("Runway threshold longitude (default EDDF 25C)"),
@@ -944,7 +946,7 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::real("runway.heading", vr::RUNWAY_HEADING)
         .parameter()
         .start_real(4.356341812977846)
-        .range(-6.283185307179586, 6.283185307179586)
+        .range(-TAU, TAU)
         .unit("rad")
         .display("deg")
         .describe("Runway true heading in the landing direction (default EDDF 25C)"),

@@ -92,9 +92,9 @@ pub struct Commands {
     pub spoiler: f64,
     /// `cmd.flap` (rad).
     pub flap: f64,
-    /// `eng.1.throttle`, `eng.2.throttle` (0..1).
+    /// `eng[1].throttle`, `eng[2].throttle` (0..1).
     pub throttle: [f64; 2],
-    /// `eng.1.reverse`, `eng.2.reverse` (0..1).
+    /// `eng[1].reverse`, `eng[2].reverse` (0..1).
     pub reverse: [f64; 2],
     /// `brake.left` (0..1).
     pub brake_left: f64,

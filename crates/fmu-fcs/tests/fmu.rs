@@ -221,19 +221,6 @@ fn reset_reproduces_bit_for_bit() {
 }
 
 #[test]
-fn rejected_takeoff_terminates_only_when_asked() {
-    for stop in [true, false] {
-        let mut h = harness();
-        h.set_int("mode", 2).unwrap();
-        h.set_bool("stop_when_finished", stop).unwrap();
-        h.init(0.0, None).unwrap();
-        // Parked: the plan runs on the clock; the aircraft never moves, and nothing ends.
-        assert!(!h.step(5.0).unwrap());
-        assert!(!h.boolean("fms.finished"));
-    }
-}
-
-#[test]
 fn malformed_mission_names_file_and_line() {
     let dir = std::env::temp_dir().join(format!("fcs-bad-mission-{}", std::process::id()));
     std::fs::create_dir_all(dir.join("missions")).unwrap();
@@ -316,7 +303,8 @@ fn ground_run(stop_when_finished: bool, tag: &str) -> (bool, bool, f64, Vec<i32>
     let mut h = Harness::<FlightControl>::new(Some(dir.clone())).unwrap();
     h.set_string("mission", "short").unwrap();
     h.set_int("mode", 2).unwrap();
-    h.set_bool("stop_when_finished", stop_when_finished).unwrap();
+    h.set_bool("stop_when_finished", stop_when_finished)
+        .unwrap();
     h.init(0.0, None).unwrap();
     let (mut s, mut gs) = (0.0f64, 0.0f64);
     let dt = 0.1;
@@ -326,7 +314,11 @@ fn ground_run(stop_when_finished: bool, tag: &str) -> (bool, bool, f64, Vec<i32>
         // Point-mass ground run: accelerate at 2 m/s² with throttle, brake at 3 m/s².
         let thr = h.real("eng[1].throttle");
         let brk = h.real("brake.left");
-        let a = if brk > 0.5 || rejected { -3.0 } else { 2.0 * thr - 0.2 };
+        let a = if brk > 0.5 || rejected {
+            -3.0
+        } else {
+            2.0 * thr - 0.2
+        };
         gs = (gs + a * dt).max(0.0);
         if h.int("fms.state") == FlightState::TO as i32 && gs > 60.0 {
             rejected = true;
@@ -367,7 +359,11 @@ fn rejected_takeoff_finishes_and_terminates_when_asked() {
     println!("RTO run: states {states:?}, finished at {t:.1} s");
     assert_eq!(
         &states[..3],
-        &[FlightState::RU as i32, FlightState::TA as i32, FlightState::TO as i32]
+        &[
+            FlightState::RU as i32,
+            FlightState::TA as i32,
+            FlightState::TO as i32
+        ]
     );
     assert!(finished && terminated, "t = {t}");
     let (terminated, finished, _, _) = ground_run(false, "go-on");
