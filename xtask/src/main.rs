@@ -7,12 +7,16 @@
 //! - `soak`: Valgrind memcheck, 1,000 runs of 10 s per FMU;
 //! - `docs`: regenerate `docs/variables/<Name>.md` from the variable tables.
 
+mod bench;
 mod fmus;
+mod fuzz;
 mod header;
 mod metrics;
 mod package;
+mod plot;
 mod run;
 mod soak;
+mod sweep;
 mod test;
 
 use std::process::ExitCode;
@@ -29,6 +33,10 @@ fn main() -> ExitCode {
         Some("test") => test::test(),
         Some("docs") => package::write_docs(),
         Some("run") => run::run_cli(&args[1..]),
+        Some("fuzz") => fuzz::run(&args[1..]),
+        Some("plot") => plot::plot_cli(&args[1..]),
+        Some("sweep") => sweep::sweep_cli(&args[1..]),
+        Some("bench") => bench::bench_cli(&args[1..]),
         Some("soak") => package::package(None).and_then(|_| soak::memcheck(1000, 10.0)),
         Some("header") => {
             let out = package::target_dir()

@@ -19,10 +19,11 @@ pub fn scenario_path(name: &str) -> PathBuf {
 /// Parse `run` arguments: `<scenario> [--out DIR] [--no-package]`.
 pub fn run_cli(args: &[String]) -> Result<(), String> {
     let Some(name) = args.first() else {
-        return Err("usage: cargo xtask run <scenario> [--out DIR] [--no-package]".into());
+        return Err("usage: cargo xtask run <scenario> [--out DIR] [--no-package] [--plot] [--report-memory]".into());
     };
     let mut out = root().join("out");
     let mut package = true;
+    let (mut plot, mut report_memory) = (false, false);
     let mut i = 1;
     while i < args.len() {
         match args[i].as_str() {
@@ -31,6 +32,8 @@ pub fn run_cli(args: &[String]) -> Result<(), String> {
                 i += 1;
             }
             "--no-package" => package = false,
+            "--plot" => plot = true,
+            "--report-memory" => report_memory = true,
             other => return Err(format!("unknown option `{other}`")),
         }
         i += 1;
@@ -39,6 +42,12 @@ pub fn run_cli(args: &[String]) -> Result<(), String> {
         crate::package::package(None)?;
     }
     let report = run(name, &out)?;
+    if plot {
+        crate::plot::plot_report(name, &report, &out)?;
+    }
+    if report_memory {
+        crate::bench::print_peak_memory();
+    }
     println!(
         "{}: {} after {:.1} s simulated in {:.3} s wall (real-time factor {:.0}, {} macro steps)",
         report.scenario,

@@ -91,11 +91,12 @@ pub fn c_header_check(py: &Path) -> Result<(), String> {
 /// Run the whole test suite.
 pub fn test() -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    run(Command::new(&cargo)
-        .current_dir(root())
-        .args(["test", "--workspace", "--release"]))?;
     crate::package::check_docs()?;
     crate::package::package(None)?;
+    run(Command::new(&cargo)
+        .current_dir(root())
+        .args(["test", "--workspace", "--release"])
+        .env("MASTER_FMU_DIR", target_dir().join("fmu")))?;
     crate::soak::memcheck(3, 2.0)?;
     let py = venv()?;
     c_header_check(&py)?;

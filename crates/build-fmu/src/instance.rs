@@ -366,12 +366,31 @@ impl<M: CoSimModel> Instance<M> {
         self.flush_log();
         match r {
             Ok(()) => {
+                if let Some(msg) = self.non_finite_real() {
+                    return self.error("fmi2ExitInitializationMode", &msg);
+                }
                 self.core.state = FsmState::StepComplete;
                 self.core.dirty = true;
                 FMI2_OK
             }
             Err(e) => self.fail("fmi2ExitInitializationMode", e),
         }
+    }
+
+    /// The first Real the model left non-finite (outputs, locals, calculated
+    /// parameters), as an error text naming it: a NaN or infinity must never reach
+    /// the importer as if it were a result. The check is a scan of the Real store.
+    fn non_finite_real(&self) -> Option<String> {
+        let i = self.values.real.iter().position(|x| !x.is_finite())?;
+        let name = self.rows[store_index(Store::Real)]
+            .get(i)
+            .and_then(|&row| M::VARIABLES.get(row as usize))
+            .map_or("?", |s| s.name);
+        Some(format!(
+            "the model computed a non-finite value {} for `{name}` (value reference {i}) at t = {} s; \
+             check the parameters and inputs",
+            self.values.real[i], self.core.time
+        ))
     }
 
     fn fail(&mut self, function: &str, e: FmuError) -> Fmi2Status {
@@ -468,6 +487,15 @@ impl<M: CoSimModel> Instance<M> {
         self.refresh();
         for (o, &vr) in out.iter_mut().zip(vrs) {
             *o = self.values.real[vr as usize];
+        }
+        // A feed-through output computed lazily from in-range inputs can still overflow.
+        if let Some(&vr) = vrs.iter().find(|&&vr| !self.values.real[vr as usize].is_finite()) {
+            let name = self.spec(Store::Real, vr).name;
+            let x = self.values.real[vr as usize];
+            return self.error(
+                "fmi2GetReal",
+                &format!("`{name}` (value reference {vr}) is non-finite ({x}); check the parameters and inputs"),
+            );
         }
         FMI2_OK
     }
@@ -630,6 +658,11 @@ impl<M: CoSimModel> Instance<M> {
         self.refresh();
         let r = self.model.do_step(&mut self.values, t, h, &mut self.log);
         self.flush_log();
+        if r.is_ok()
+            && let Some(msg) = self.non_finite_real()
+        {
+            return self.error("fmi2DoStep", &msg);
+        }
         match r {
             Ok(StepOk::Continue) => {
                 self.core.time = t + h;

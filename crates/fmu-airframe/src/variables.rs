@@ -585,6 +585,7 @@ pub const VARIABLES: &[VarSpec] = &[
         .output()
         .no_feedthrough()
         .unit("K")
+        .display("degC")
         .describe("Static temperature"),
     VarSpec::real("air.rho", vr::AIR_RHO)
         .output()

@@ -14,9 +14,9 @@ macro_rules! channels {
     ($($i:literal),*) => {
         /// The variable table: inputs `u[i]` at VR i, outputs `y[i]` at VR N + i, gain `k` at 2N.
         pub const VARIABLES: &[VarSpec] = &[
-            $(VarSpec::real(concat!("u[", $i, "]"), $i).input().start_real(0.0).describe("Input channel"),)*
+            $(VarSpec::real(concat!("u[", $i, "]"), $i).input().start_real(0.0).range(-1e150, 1e150).describe("Input channel"),)*
             $(VarSpec::real(concat!("y[", $i, "]"), N as u32 + $i).output().depends_on(&[concat!("u[", $i, "]")]).describe("Output channel, k · u"),)*
-            VarSpec::real("k", 2 * N as u32).tunable().start_real(2.0).describe("Gain"),
+            VarSpec::real("k", 2 * N as u32).tunable().start_real(2.0).range(-1e150, 1e150).describe("Gain (|k|, |u| <= 1e150 keep k u finite)"),
         ];
     };
 }

@@ -50,6 +50,7 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::real("F", vr::F)
         .input()
         .start_real(0.0)
+        .range(-1e15, 1e15)
         .unit("N")
         .describe("Coupling force acting on mass 1"),
     VarSpec::real("m", vr::M)
@@ -73,11 +74,13 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::real("x0", vr::X0)
         .parameter()
         .start_real(1.0)
+        .range(-1e6, 1e6)
         .unit("m")
         .describe("Initial position"),
     VarSpec::real("v0", vr::V0)
         .parameter()
         .start_real(0.0)
+        .range(-1e6, 1e6)
         .unit("m/s")
         .describe("Initial velocity"),
 ];
@@ -92,6 +95,24 @@ pub struct OscillatorMass {
     v: f64,
 }
 snapshot::impl_snapshot!(OscillatorMass { x, v });
+
+/// Largest communication step: more would take over 10^7 internal steps.
+const H_MAX: f64 = 1e4;
+
+/// Refuse parameters the fixed RK4 step cannot integrate stably: the fastest
+/// eigenvalue |λ| <= ω + c (ω² = k/m, c = d/m) must satisfy |λ| · DT_MAX <= 2.5
+/// (RK4's stability limit is 2.78 on the real and 2.83 on the imaginary axis).
+fn check_stiffness(m: f64, k: f64, d: f64) -> Result<(), FmuError> {
+    let rate = (k / m).sqrt() + d / m;
+    if rate * DT_MAX > 2.5 {
+        return Err(FmuError::Error(format!(
+            "m = {m} kg, k = {k} N/m, d = {d} N.s/m: the oscillator is too stiff for the \
+             internal RK4 step of {DT_MAX} s (sqrt(k/m) + d/m = {rate:e} 1/s, at most {:e})",
+            2.5 / DT_MAX
+        )));
+    }
+    Ok(())
+}
 
 /// Acceleration of a mass on a wall spring and damper with an external force.
 fn accel(x: f64, v: f64, m: f64, k: f64, d: f64, f: f64) -> f64 {
@@ -145,6 +166,8 @@ impl CoSimModel for OscillatorMass {
         _t0: f64,
         _log: &mut Log,
     ) -> Result<(), FmuError> {
+        let r = &v.real;
+        check_stiffness(r[vr::M as usize], r[vr::K as usize], r[vr::D as usize])?;
         self.x = v.real[vr::X0 as usize];
         self.v = v.real[vr::V0 as usize];
         v.real[vr::X as usize] = self.x;
@@ -159,6 +182,11 @@ impl CoSimModel for OscillatorMass {
         h: f64,
         _log: &mut Log,
     ) -> Result<StepOk, FmuError> {
+        if h > H_MAX {
+            return Err(FmuError::Error(format!(
+                "communication step h = {h:e} s is longer than {H_MAX:e} s (10^7 internal steps)"
+            )));
+        }
         let r = &v.real;
         self.advance(
             r[vr::M as usize],

@@ -65,11 +65,13 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::real("x1", vr::X1)
         .input()
         .start_real(0.0)
+        .range(-1e6, 1e6)
         .unit("m")
         .describe("Position of mass 1"),
     VarSpec::real("v1", vr::V1)
         .input()
         .start_real(0.0)
+        .range(-1e6, 1e6)
         .unit("m/s")
         .describe("Velocity of mass 1"),
     VarSpec::real("m", vr::M)
@@ -105,17 +107,22 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::real("x0", vr::X0)
         .parameter()
         .start_real(0.0)
+        .range(-1e6, 1e6)
         .unit("m")
         .describe("Initial position of mass 2"),
     VarSpec::real("v0", vr::V0)
         .parameter()
         .start_real(0.0)
+        .range(-1e6, 1e6)
         .unit("m/s")
         .describe("Initial velocity of mass 2"),
 ];
 
 /// Largest internal RK4 step, s.
 const DT_MAX: f64 = 1e-3;
+
+/// Largest communication step: more would take over 10^7 internal steps.
+const H_MAX: f64 = 1e4;
 
 /// Mass 2 and the coupling spring.
 #[derive(Debug, Clone, Default)]
@@ -146,6 +153,26 @@ impl Params {
             dc: r[vr::DC as usize],
         }
     }
+    /// Refuse parameters the fixed RK4 step cannot integrate stably: |λ| <= ω + c
+    /// (ω² = (k + kc)/m, c = (d + dc)/m) must satisfy |λ| · DT_MAX <= 2.5.
+    fn check_stiffness(&self) -> Result<(), FmuError> {
+        let rate = ((self.k + self.kc) / self.m).sqrt() + (self.d + self.dc) / self.m;
+        if rate * DT_MAX > 2.5 {
+            return Err(FmuError::Error(format!(
+                "m = {} kg, k = {} N/m, d = {} N.s/m, kc = {} N/m, dc = {} N.s/m: the oscillator \
+                 is too stiff for the internal RK4 step of {DT_MAX} s (sqrt((k + kc)/m) + (d + dc)/m \
+                 = {rate:e} 1/s, at most {:e})",
+                self.m,
+                self.k,
+                self.d,
+                self.kc,
+                self.dc,
+                2.5 / DT_MAX
+            )));
+        }
+        Ok(())
+    }
+
     fn accel(&self, x: f64, v: f64, x1: f64, v1: f64) -> f64 {
         (-self.k * x - self.d * v - self.kc * (x - x1) - self.dc * (v - v1)) / self.m
     }
@@ -205,6 +232,7 @@ impl CoSimModel for OscillatorSpring {
         _t0: f64,
         _log: &mut Log,
     ) -> Result<(), FmuError> {
+        Params::from(v).check_stiffness()?;
         self.x = v.real[vr::X0 as usize];
         self.v = v.real[vr::V0 as usize];
         self.write(v);
@@ -222,6 +250,11 @@ impl CoSimModel for OscillatorSpring {
         h: f64,
         _log: &mut Log,
     ) -> Result<StepOk, FmuError> {
+        if h > H_MAX {
+            return Err(FmuError::Error(format!(
+                "communication step h = {h:e} s is longer than {H_MAX:e} s (10^7 internal steps)"
+            )));
+        }
         let p = Params::from(v);
         let (x1, v1) = (v.real[vr::X1 as usize], v.real[vr::V1 as usize]);
         self.advance(p, x1, v1, h);

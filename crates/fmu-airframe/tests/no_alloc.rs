@@ -1,0 +1,65 @@
+//! `AirframeFmu::do_step` does not allocate: counted with a wrapping global allocator (the
+//! only unsafe code of the crate's tests, needed to implement `GlobalAlloc`; it forwards to the
+//! system allocator and counts only on the thread that switched counting on).
+#![allow(unsafe_code)]
+
+use build_fmu::{CoSimModel, InstantiateContext, Log, Values, check_table};
+use fmu_airframe::AirframeFmu;
+use fmu_airframe::fmu::resources_dir_of_workspace;
+use fmu_airframe::variables::{VARIABLES, ivr, vr};
+
+fn fresh(values: &mut Values) -> AirframeFmu {
+    let ctx = InstantiateContext {
+        instance_name: "t".into(),
+        resources: Some(resources_dir_of_workspace()),
+    };
+    let sizes = check_table(VARIABLES).unwrap();
+    *values = Values::from_table(VARIABLES, sizes);
+    AirframeFmu::instantiate(&ctx).unwrap()
+}
+
+/// Counts allocations made on threads that switched counting on.
+struct Counting;
+thread_local! {
+    static COUNT: std::cell::Cell<Option<usize>> = const { std::cell::Cell::new(None) };
+}
+// SAFETY: forwards every call unchanged to `System`, only counting allocations.
+unsafe impl std::alloc::GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: std::alloc::Layout) -> *mut u8 {
+        let _ = COUNT.try_with(|c| c.set(c.get().map(|n| n + 1)));
+        // SAFETY: same contract as the caller's.
+        unsafe { std::alloc::System.alloc(l) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: std::alloc::Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { std::alloc::System.dealloc(p, l) }
+    }
+}
+#[global_allocator]
+static ALLOC: Counting = Counting;
+
+#[test]
+fn do_step_does_not_allocate() {
+    for mode in [1, 2, 3] {
+        let mut v = Values {
+            real: vec![],
+            int: vec![],
+            boolean: vec![],
+            string: vec![],
+        };
+        let mut m = fresh(&mut v);
+        v.int[ivr::INIT_MODE as usize] = mode;
+        let mut log = Log::default();
+        m.exit_initialization(&mut v, 0.0, &mut log).unwrap();
+        v.real[vr::GEAR_FZ as usize] = -1000.0;
+        v.real[vr::WIND_E as usize] = 5.0;
+        COUNT.with(|c| c.set(Some(0)));
+        let mut t = 0.0;
+        for _ in 0..100 {
+            m.do_step(&mut v, t, 0.02, &mut log).unwrap();
+            t += 0.02;
+        }
+        let n = COUNT.with(|c| c.replace(None)).unwrap();
+        assert_eq!(n, 0, "init.mode {mode}: {n} allocations in 100 steps");
+    }
+}
