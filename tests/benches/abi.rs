@@ -46,5 +46,48 @@ fn abi(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, abi);
+/// The master's own cost per macro step: the two-mass oscillator (two FMUs,
+/// three connections, five recorded columns) for 1,000 macro steps, minus the
+/// time spent inside `fmi2DoStep` (reported by the master itself).
+fn master_overhead(c: &mut Criterion) {
+    let scenario_path = tests::workspace_root()
+        .join("scenarios")
+        .join("oscillator.toml");
+    let Ok(mut scenario) = master::Scenario::load(&scenario_path) else {
+        eprintln!("scenarios/oscillator.toml missing");
+        return;
+    };
+    for f in &mut scenario.fmus {
+        let name = f.path.file_name().map(|n| n.to_owned()).unwrap_or_default();
+        f.path = tests::fmu_dir().join(name);
+    }
+    let work = std::env::temp_dir().join(format!("bench-master-{}", std::process::id()));
+    let Ok(mut sim) = master::Simulation::new(&scenario, &work) else {
+        eprintln!("oscillator FMUs missing: run `cargo xtask package` first");
+        return;
+    };
+    let out = work.join("out");
+    let options = master::RunOptions {
+        progress: Some(false),
+        metrics: None,
+    };
+    let mut overhead = Vec::new();
+    c.bench_function("master: oscillator, 1000 macro steps (2 FMUs)", |b| {
+        b.iter(|| {
+            let r = sim.run(&out, &options).expect("run");
+            overhead.push(r.master_overhead_per_step_s);
+            black_box(r.macro_steps)
+        })
+    });
+    if !overhead.is_empty() {
+        overhead.sort_by(f64::total_cmp);
+        println!(
+            "master overhead per macro step (median): {:.3} us",
+            overhead[overhead.len() / 2] * 1e6
+        );
+    }
+    let _ = std::fs::remove_dir_all(&work);
+}
+
+criterion_group!(benches, abi, master_overhead);
 criterion_main!(benches);
