@@ -765,6 +765,30 @@ pub unsafe fn cancel_step<M: CoSimModel>(c: Fmi2Component) -> Fmi2Status {
     }
 }
 
+/// The common frame of the four `fmi2Get*Status` functions: NULL check of the
+/// output pointer, then `query` gives the value or the status to return.
+unsafe fn status_query<M: CoSimModel, T>(
+    c: Fmi2Component,
+    function: &'static str,
+    value: *mut T,
+    query: impl FnOnce(&mut Instance<M>) -> Result<T, Fmi2Status>,
+) -> Fmi2Status {
+    unsafe {
+        guarded::<M>(c, function, mask::STATUS, |inst| {
+            if value.is_null() {
+                return inst.error(function, "value must not be NULL");
+            }
+            match query(inst) {
+                Ok(v) => {
+                    *value = v;
+                    FMI2_OK
+                }
+                Err(s) => s,
+            }
+        })
+    }
+}
+
 /// `fmi2GetStatus`: only meaningful for asynchronous steps, which we do not do.
 ///
 /// # Safety
@@ -775,16 +799,8 @@ pub unsafe fn get_status<M: CoSimModel>(
     value: *mut Fmi2Status,
 ) -> Fmi2Status {
     unsafe {
-        guarded::<M>(c, "fmi2GetStatus", mask::STATUS, |inst| {
-            if value.is_null() {
-                return inst.error("fmi2GetStatus", "value must not be NULL");
-            }
-            inst.log(
-                FMI2_DISCARD,
-                "logStatusDiscard",
-                "fmi2GetStatus: no asynchronous step status is available",
-            );
-            FMI2_DISCARD
+        status_query::<M, _>(c, "fmi2GetStatus", value, |inst| {
+            inst.status_unavailable("fmi2GetStatus", "no asynchronous step status is available")
         })
     }
 }
@@ -798,20 +814,7 @@ pub unsafe fn get_real_status<M: CoSimModel>(
     kind: Fmi2StatusKind,
     value: *mut f64,
 ) -> Fmi2Status {
-    unsafe {
-        guarded::<M>(c, "fmi2GetRealStatus", mask::STATUS, |inst| {
-            if value.is_null() {
-                return inst.error("fmi2GetRealStatus", "value must not be NULL");
-            }
-            match inst.real_status(kind) {
-                Ok(t) => {
-                    *value = t;
-                    FMI2_OK
-                }
-                Err(s) => s,
-            }
-        })
-    }
+    unsafe { status_query::<M, _>(c, "fmi2GetRealStatus", value, |inst| inst.real_status(kind)) }
 }
 
 /// `fmi2GetIntegerStatus`: nothing available.
@@ -824,16 +827,8 @@ pub unsafe fn get_integer_status<M: CoSimModel>(
     value: *mut i32,
 ) -> Fmi2Status {
     unsafe {
-        guarded::<M>(c, "fmi2GetIntegerStatus", mask::STATUS, |inst| {
-            if value.is_null() {
-                return inst.error("fmi2GetIntegerStatus", "value must not be NULL");
-            }
-            inst.log(
-                FMI2_DISCARD,
-                "logStatusDiscard",
-                "fmi2GetIntegerStatus: no integer status is defined",
-            );
-            FMI2_DISCARD
+        status_query::<M, _>(c, "fmi2GetIntegerStatus", value, |inst| {
+            inst.status_unavailable("fmi2GetIntegerStatus", "no integer status is defined")
         })
     }
 }
@@ -848,17 +843,8 @@ pub unsafe fn get_boolean_status<M: CoSimModel>(
     value: *mut Fmi2Boolean,
 ) -> Fmi2Status {
     unsafe {
-        guarded::<M>(c, "fmi2GetBooleanStatus", mask::STATUS, |inst| {
-            if value.is_null() {
-                return inst.error("fmi2GetBooleanStatus", "value must not be NULL");
-            }
-            match inst.boolean_status(kind) {
-                Ok(b) => {
-                    *value = i32::from(b);
-                    FMI2_OK
-                }
-                Err(s) => s,
-            }
+        status_query::<M, _>(c, "fmi2GetBooleanStatus", value, |inst| {
+            inst.boolean_status(kind).map(i32::from)
         })
     }
 }
@@ -873,16 +859,8 @@ pub unsafe fn get_string_status<M: CoSimModel>(
     value: *mut Fmi2String,
 ) -> Fmi2Status {
     unsafe {
-        guarded::<M>(c, "fmi2GetStringStatus", mask::STATUS, |inst| {
-            if value.is_null() {
-                return inst.error("fmi2GetStringStatus", "value must not be NULL");
-            }
-            inst.log(
-                FMI2_DISCARD,
-                "logStatusDiscard",
-                "fmi2GetStringStatus: no asynchronous step is pending",
-            );
-            FMI2_DISCARD
+        status_query::<M, _>(c, "fmi2GetStringStatus", value, |inst| {
+            inst.status_unavailable("fmi2GetStringStatus", "no asynchronous step is pending")
         })
     }
 }

@@ -489,7 +489,10 @@ impl<M: CoSimModel> Instance<M> {
             *o = self.values.real[vr as usize];
         }
         // A feed-through output computed lazily from in-range inputs can still overflow.
-        if let Some(&vr) = vrs.iter().find(|&&vr| !self.values.real[vr as usize].is_finite()) {
+        if let Some(&vr) = vrs
+            .iter()
+            .find(|&&vr| !self.values.real[vr as usize].is_finite())
+        {
             let name = self.spec(Store::Real, vr).name;
             let x = self.values.real[vr as usize];
             return self.error(
@@ -692,6 +695,20 @@ impl<M: CoSimModel> Instance<M> {
                 s
             }
         }
+    }
+
+    /// A status that this FMU never has: log why and return `fmi2Discard`.
+    pub(crate) fn status_unavailable<T>(
+        &mut self,
+        function: &str,
+        why: &str,
+    ) -> Result<T, Fmi2Status> {
+        self.log(
+            FMI2_DISCARD,
+            "logStatusDiscard",
+            &format!("{function}: {why}"),
+        );
+        Err(FMI2_DISCARD)
     }
 
     /// `fmi2GetRealStatus`.
