@@ -71,10 +71,23 @@ pub mod fmi {
         _name: Fmi2String,
         status: Fmi2Status,
         _category: Fmi2String,
-        _message: Fmi2String,
-        _args: ...
+        format: Fmi2String,
+        mut args: ...
     ) {
         assert!((0..=4).contains(&status), "logger called with status {status}");
+        // SAFETY: the kit always calls the logger with format "%s" and one C string.
+        let fmt = unsafe { std::ffi::CStr::from_ptr(format) };
+        assert_eq!(fmt.to_bytes(), b"%s", "the kit must log with format %s");
+        let msg: *const c_char = unsafe { args.arg::<*const c_char>() };
+        let text = unsafe { std::ffi::CStr::from_ptr(msg) }.to_string_lossy();
+        if text.contains("non-finite value") || text.contains("is non-finite (") {
+            NON_FINITE.with(|f| *f.borrow_mut() = Some(text.into_owned()));
+        }
+    }
+
+    thread_local! {
+        /// Set by the logger when the kit caught a model computing NaN/Inf.
+        static NON_FINITE: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
     }
 
     fn check(function: &str, s: Fmi2Status) -> Fmi2Status {
@@ -451,6 +464,9 @@ pub mod fmi {
                         assert_eq!(s2, FMI2_ERROR);
                     }
                 }
+            }
+            if let Some(m) = NON_FINITE.with(|f| f.borrow_mut().take()) {
+                panic!("a model computed a non-finite value from legal inputs: {m}");
             }
             if s == FMI2_ERROR || s == FMI2_FATAL {
                 errored = true;

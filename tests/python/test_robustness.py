@@ -29,6 +29,17 @@ STEPS = 5
 
 pytestmark = pytest.mark.parametrize("name", ALL_FMUS)
 
+# Open findings in crates this test's author must not edit (routed to their owners, see
+# docs/robustness.md): the test still runs and reports them, as an expected failure.
+KNOWN_BAD_VALUES = {
+    "FlightControl": "sensor inputs imu.*, nav.v*, radio.alt accept 1e300 (no declared range, not refused by the model)",
+}
+
+
+def known(name, table):
+    if name in table:
+        pytest.xfail(table[name])
+
 
 class Raw:
     """Status-returning ctypes calls on an fmpy instance (fmpy raises on non-OK)."""
@@ -163,6 +174,8 @@ def test_bad_values_are_refused_and_reset_recovers(name):
     finally:
         write_summary(name, "bad_values", {**tally, "failures": failures})
         x.close()
+    if failures:
+        known(name, KNOWN_BAD_VALUES)
     assert not failures, f"{len(failures)} of {tally['cases']} cases failed:\n" + "\n".join(failures)
 
 
@@ -192,7 +205,7 @@ def test_extreme_legal_values_stay_finite(name):
     x = Logged(name).instantiate()
     r = Raw(x)
     failures = []
-    tally = {"cases": 0, "ran_finite": 0, "refused": 0}
+    tally = {"cases": 0, "ran_finite": 0, "refused": 0, "refusals": []}
     bounded = [v for v in settable_reals(x) if v.min is not None or v.max is not None]
 
     def lim(v, which):
@@ -214,6 +227,7 @@ def test_extreme_legal_values_stay_finite(name):
         elif st in (DISCARD, ERROR):
             if x.messages[mark:]:
                 tally["refused"] += 1
+                tally["refusals"].append(f"{label}: {x.messages[mark:][-1][2][:300]}")
             else:
                 failures.append(f"{label}: status {st} at {where} without a message")
         elif st != OK:

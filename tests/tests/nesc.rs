@@ -5,8 +5,9 @@
 //! (`crates/fmu-airframe/tests/nesc.rs`): |ours − ensemble mean| ≤ the column's largest tool
 //! spread over the run + a stated floor; documented outlier tools are left out per column group.
 //!
-//! Needs `target/fmu/Airframe.fmu` (`cargo xtask package Airframe`); the tests say so and pass
-//! without checking anything when it is missing. Run with `-- --nocapture` to see the errors.
+//! Needs `target/fmu/Airframe.fmu` (`cargo xtask package Airframe`; `cargo xtask test` packages
+//! before it runs the cargo tests) and fails with that advice when it is missing. Run with
+//! `-- --nocapture` to see the errors.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -140,12 +141,11 @@ fn wrap180(x: f64) -> f64 {
 
 /// Run `scenarios/nesc-NN.toml` and compare. `exclude`: (tool, group or "all").
 fn run_case(num: &str, folder: &str, exclude: &[(&str, &str)]) {
-    if !fmu_present() {
-        eprintln!(
-            "SKIPPED nesc-{num}: target/fmu/Airframe.fmu is missing; run `cargo xtask package Airframe` first"
-        );
-        return;
-    }
+    assert!(
+        fmu_present(),
+        "nesc-{num}: target/fmu/Airframe.fmu is missing; run `cargo xtask package Airframe` \
+         (`cargo xtask test` packages every FMU before the cargo tests)"
+    );
     let dir = root().join("../shared/nesc").join(folder);
     let mut names: Vec<_> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))

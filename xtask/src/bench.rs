@@ -117,7 +117,10 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
         if let Some(e) = error {
             println!("{name:<14} failed: {}", e.lines().next().unwrap_or(""));
             failures.push(format!("{name}: {e}"));
-            table.insert(name.into(), json!({ "error": e, "paper_dymola_rtf": paper }));
+            table.insert(
+                name.into(),
+                json!({ "error": e, "paper_dymola_rtf": paper }),
+            );
             continue;
         }
         rtf.sort_by(f64::total_cmp);
@@ -146,7 +149,9 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
             }
         }
     } else {
-        println!("(no scenarios/{memory}.toml yet: skipped; `--memory <scenario>` measures another)");
+        println!(
+            "(no scenarios/{memory}.toml yet: skipped; `--memory <scenario>` measures another)"
+        );
         None
     };
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -156,8 +161,11 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
         "peak_memory": { "scenario": memory, "vmhwm_kib": memory_kib },
     });
     let path = out.join("bench.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&summary).unwrap_or_default())
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+    std::fs::write(
+        &path,
+        serde_json::to_string_pretty(&summary).unwrap_or_default(),
+    )
+    .map_err(|e| format!("{}: {e}", path.display()))?;
     println!("\nwrote {}", path.display());
     if failures.is_empty() {
         Ok(())

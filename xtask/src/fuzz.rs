@@ -80,7 +80,7 @@ fn seeds(target: &str) -> Vec<(String, Vec<u8>)> {
         "model_description" => {
             for fmu in files_in(&target_dir().join("fmu"), "fmu") {
                 let o = Command::new("unzip").arg("-p").arg(&fmu).arg("modelDescription.xml").output();
-                if let Ok(o) = o.filter(|o| o.status.success() && !o.stdout.is_empty()) {
+                if let Some(o) = o.ok().filter(|o| o.status.success() && !o.stdout.is_empty()) {
                     let name = fmu.file_stem().unwrap_or_default().to_string_lossy().into_owned();
                     out.push((format!("seed-{name}.xml"), o.stdout));
                 }
@@ -120,7 +120,7 @@ fn run_target(target: &'static str, seconds: u64) -> Result<Outcome, String> {
         .env_remove("CARGO_TARGET_DIR")
         .args(["+nightly", "fuzz", "run", target])
         .arg(&corpus)
-        .args(["--", &format!("-max_total_time={seconds}"), "-print_final_stats=1", "-rss_limit_mb=4096"])
+        .args(["--", &format!("-max_total_time={seconds}"), "-print_final_stats=1", "-rss_limit_mb=4096", "-timeout=20"])
         .output()
         .map_err(|e| format!("cargo +nightly fuzz: {e} (install with `cargo install cargo-fuzz`)"))?;
     let text = String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
@@ -135,7 +135,7 @@ fn run_target(target: &'static str, seconds: u64) -> Result<Outcome, String> {
             .find_map(|l| l.split_once("Test unit written to ").map(|(_, p)| p.trim().to_owned()));
         let why = text
             .lines()
-            .find(|l| l.contains("panicked at") || l.contains("ERROR: AddressSanitizer") || l.contains("ERROR: libFuzzer") || l.contains("ERROR: LeakSanitizer"))
+            .find(|l| l.contains("panicked at") || l.contains("ERROR: AddressSanitizer") || l.contains("ERROR: libFuzzer") || l.contains("ERROR: LeakSanitizer") || l.contains("ALARM: working on the last Unit") || l.contains("out-of-memory"))
             .unwrap_or("")
             .trim()
             .to_owned();

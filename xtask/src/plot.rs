@@ -39,6 +39,8 @@ enum Line {
     Dashed,
     /// Thin solid (comparison data), width 1.
     Thin,
+    /// Dashed, width 2 (ours over reference data).
+    Overlay,
 }
 
 /// One curve of a panel.
@@ -48,6 +50,8 @@ struct Curve {
     x: Vec<f64>,
     y: Vec<f64>,
     line: Line,
+    /// Colour index; `None`: the curve's position in its panel.
+    color: Option<usize>,
 }
 
 /// One chart of a figure.
@@ -59,6 +63,8 @@ struct Panel {
     curves: Vec<Curve>,
     /// Labels for integer y values (enumerations such as the flight state).
     y_ticks: Option<Vec<String>>,
+    /// No legend on this panel (e.g. the same curves as the first panel).
+    no_legend: bool,
 }
 
 /// One figure: a grid of panels.
@@ -105,9 +111,11 @@ impl<'a> Data<'a> {
                 x: self.series.time.clone(),
                 y: y.into_iter().map(|v| v * k).collect(),
                 line,
+                color: None,
             }),
             None => {
-                self.notes.push(format!("no column `{var}`: `{label}` skipped"));
+                self.notes
+                    .push(format!("no column `{var}`: `{label}` skipped"));
                 None
             }
         }
@@ -122,6 +130,7 @@ impl<'a> Data<'a> {
                 x: x.into_iter().map(|v| v * kx).collect(),
                 y: y.into_iter().map(|v| v * ky).collect(),
                 line: Line::Solid,
+                color: None,
             }),
             (x, _) => {
                 let miss = if x.is_none() { xvar } else { yvar };
@@ -144,6 +153,7 @@ impl<'a> Data<'a> {
             y_label: y_label.into(),
             curves,
             y_ticks: None,
+            no_legend: false,
         }
     }
 
@@ -171,6 +181,7 @@ impl<'a> Data<'a> {
             x: vec![t0, t1],
             y: vec![y, y],
             line: Line::Dashed,
+            color: None,
         }
     }
 }
@@ -272,8 +283,7 @@ fn register_font() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
         // The bytes are a valid TrueType font; a failure here would only lose PNG text.
-        if plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular())
-            .is_err()
+        if plotters::style::register_font(FONT, FontStyle::Normal, dejavu::sans::regular()).is_err()
         {
             eprintln!("plot: the embedded DejaVu Sans font did not load; PNG text is missing");
         }
@@ -349,8 +359,10 @@ fn generic(d: &mut Data, name: &str) -> Vec<Figure> {
                     x: d.series.time.clone(),
                     y,
                     line: Line::Solid,
+                    color: None,
                 }],
                 y_ticks: None,
+                no_legend: false,
             }),
             None => d.notes.push(format!("no column `{col}`: panel skipped")),
         }
@@ -369,10 +381,20 @@ fn generic(d: &mut Data, name: &str) -> Vec<Figure> {
             5..=9 => 3,
             _ => 4,
         };
-        figures.push(figure(&stem, format!("{name}: recorded variables"), cols, chunk.to_vec()));
+        figures.push(figure(
+            &stem,
+            format!("{name}: recorded variables"),
+            cols,
+            chunk.to_vec(),
+        ));
     }
     if figures.is_empty() {
-        figures.push(figure(name, format!("{name}: nothing recorded"), 1, vec![Panel::default()]));
+        figures.push(figure(
+            name,
+            format!("{name}: nothing recorded"),
+            1,
+            vec![Panel::default()],
+        ));
     }
     figures
 }
@@ -434,7 +456,9 @@ fn rto(d: &mut Data, name: &str) -> Vec<Figure> {
     let v2 = d.param("v2").unwrap_or(147.0 / KT);
     if !d.series.is_empty() {
         for (l, v) in [("V1 (decision)", v1), ("VR", vr), ("V2", v2)] {
-            speed.curves.push(d.hline(&format!("{l} {:.0} kt", v * KT), v * KT));
+            speed
+                .curves
+                .push(d.hline(&format!("{l} {:.0} kt", v * KT), v * KT));
         }
     }
     let gx = d.panel(
@@ -526,8 +550,16 @@ fn city_pair(d: &mut Data, name: &str) -> Vec<Figure> {
             .map(|s| s.to_string())
             .collect(),
     );
-    let panels = [alt, spd, fuel, state].into_iter().map(to_minutes).collect();
-    vec![figure(name, format!("{name}: city-pair mission"), 2, panels)]
+    let panels = [alt, spd, fuel, state]
+        .into_iter()
+        .map(to_minutes)
+        .collect();
+    vec![figure(
+        name,
+        format!("{name}: city-pair mission"),
+        2,
+        panels,
+    )]
 }
 
 /// Autoland: vertical path with the 3° glide path and the flare, lateral track.
@@ -539,7 +571,11 @@ fn autoland(d: &mut Data, name: &str) -> Vec<Figure> {
         ..Panel::default()
     };
     if let Some(c) = d.xy("kin.rwy.x", 1.0, "kin.rwy.z", -1.0, "CG height") {
-        let x0 = c.x.iter().copied().filter(|v| v.is_finite()).fold(0.0, f64::min);
+        let x0 =
+            c.x.iter()
+                .copied()
+                .filter(|v| v.is_finite())
+                .fold(0.0, f64::min);
         // 3° beam through the glide-slope antenna (about 300 m past the threshold).
         let tan = (3.0 * PI / 180.0).tan();
         glide.curves.push(c);
@@ -548,6 +584,7 @@ fn autoland(d: &mut Data, name: &str) -> Vec<Figure> {
             x: vec![x0, 300.0],
             y: vec![(300.0 - x0) * tan, 0.0],
             line: Line::Dashed,
+            color: None,
         });
     }
     let flare = d.panel(
@@ -638,18 +675,48 @@ const NESC_MAP: &[(&str, &str, f64, f64, &str)] = &[
     ("att.phi", "eulerAngle_deg_Roll", 1.0, DEG, "deg"),
     ("att.theta", "eulerAngle_deg_Pitch", 1.0, DEG, "deg"),
     ("att.psi", "eulerAngle_deg_Yaw", 1.0, DEG, "deg"),
-    ("imu.p", "bodyAngularRateWrtEi_deg_s_Roll", 1.0, DEG, "deg/s"),
-    ("imu.q", "bodyAngularRateWrtEi_deg_s_Pitch", 1.0, DEG, "deg/s"),
+    (
+        "imu.p",
+        "bodyAngularRateWrtEi_deg_s_Roll",
+        1.0,
+        DEG,
+        "deg/s",
+    ),
+    (
+        "imu.q",
+        "bodyAngularRateWrtEi_deg_s_Pitch",
+        1.0,
+        DEG,
+        "deg/s",
+    ),
     ("imu.r", "bodyAngularRateWrtEi_deg_s_Yaw", 1.0, DEG, "deg/s"),
     ("ecef.x", "gePosition_ft_X", 1.0, FT, "ft"),
     ("ecef.y", "gePosition_ft_Y", 1.0, FT, "ft"),
     ("ecef.z", "gePosition_ft_Z", 1.0, FT, "ft"),
     ("air.tas", "trueAirspeed_nmi_h", 1.0, KT, "kt"),
     ("air.mach", "mach", 1.0, 1.0, "-"),
-    ("air.qbar", "dynamicPressure_lbf_ft2", 1.0, 1.0 / 47.880_259, "lbf/ft²"),
-    ("air.rho", "airDensity_slug_ft3", 1.0, 1.0 / 515.378_818, "slug/ft³"),
+    (
+        "air.qbar",
+        "dynamicPressure_lbf_ft2",
+        1.0,
+        1.0 / 47.880_259,
+        "lbf/ft²",
+    ),
+    (
+        "air.rho",
+        "airDensity_slug_ft3",
+        1.0,
+        1.0 / 515.378_818,
+        "slug/ft³",
+    ),
     ("air.sound_speed", "speedOfSound_ft_s", 1.0, FT, "ft/s"),
-    ("air.p_static", "ambientPressure_lbf_ft2", 1.0, 1.0 / 47.880_259, "lbf/ft²"),
+    (
+        "air.p_static",
+        "ambientPressure_lbf_ft2",
+        1.0,
+        1.0 / 47.880_259,
+        "lbf/ft²",
+    ),
     ("air.t_static", "ambientTemperature_dgR", 1.0, 1.8, "°R"),
 ];
 
@@ -674,13 +741,13 @@ fn nesc_dir() -> PathBuf {
 /// NESC check case: every mapped variable, ours (in imperial display units) over the NASA tools'.
 fn nesc(d: &mut Data, name: &str, case: u32) -> Vec<Figure> {
     let prefix = format!("Atmos_{case:02}_");
-    let dir = std::fs::read_dir(nesc_dir())
-        .ok()
-        .and_then(|rd| {
-            rd.flatten()
-                .map(|e| e.path())
-                .find(|p| p.is_dir() && p.file_name().is_some_and(|f| f.to_string_lossy().starts_with(&prefix)))
-        });
+    let dir = std::fs::read_dir(nesc_dir()).ok().and_then(|rd| {
+        rd.flatten().map(|e| e.path()).find(|p| {
+            p.is_dir()
+                && p.file_name()
+                    .is_some_and(|f| f.to_string_lossy().starts_with(&prefix))
+        })
+    });
     let mut tools: Vec<(String, TimeSeries)> = Vec::new();
     match &dir {
         Some(dir) => {
@@ -709,28 +776,48 @@ fn nesc(d: &mut Data, name: &str, case: u32) -> Vec<Figure> {
         let Some((col, y)) = d.col(var) else {
             continue;
         };
-        let mut curves = vec![Curve {
+        let ours: Vec<f64> = y.into_iter().map(|v| v * k_ours).collect();
+        let mut curves = Vec::new();
+        // The smallest over the tools of the largest |ours - tool| at common 0.1 s rows.
+        let mut closest: Option<(f64, &str)> = None;
+        for (k, (tool, s)) in tools.iter().enumerate() {
+            let Some(v) = s.column(nasa) else { continue };
+            let v: Vec<f64> = v.into_iter().map(|v| v * k_nasa).collect();
+            if let Some(dev) = max_deviation(&d.series.time, &ours, &s.time, &v)
+                && closest.is_none_or(|(c, _)| dev < c)
+            {
+                closest = Some((dev, tool.as_str()));
+            }
+            curves.push(Curve {
+                label: tool.clone(),
+                x: s.time.clone(),
+                y: v,
+                line: Line::Thin,
+                color: Some(k + 1),
+            });
+        }
+        curves.push(Curve {
             label: format!("ours ({col})"),
             x: d.series.time.clone(),
-            y: y.into_iter().map(|v| v * k_ours).collect(),
-            line: Line::Solid,
-        }];
-        for (tool, s) in &tools {
-            if let Some(v) = s.column(nasa) {
-                curves.push(Curve {
-                    label: tool.clone(),
-                    x: s.time.clone(),
-                    y: v.into_iter().map(|v| v * k_nasa).collect(),
-                    line: Line::Thin,
-                });
-            }
-        }
+            y: ours,
+            line: Line::Overlay,
+            color: Some(0),
+        });
+        let title = match closest {
+            Some((dev, tool)) => format!(
+                "{var} / {nasa}: max |Δ| {} {unit} vs {}",
+                short(dev, dev),
+                tool.trim_start_matches("NASA ")
+            ),
+            None => format!("{var} / {nasa}"),
+        };
         panels.push(Panel {
-            title: format!("{var} / {nasa}"),
+            title,
             x_label: "time [s]".into(),
             y_label: format!("[{unit}]"),
             curves,
             y_ticks: None,
+            no_legend: !panels.is_empty(),
         });
     }
     let title = format!("{name}: Airframe FMU against the NASA check-case tools");
@@ -747,6 +834,18 @@ fn nesc(d: &mut Data, name: &str, case: u32) -> Vec<Figure> {
     figs
 }
 
+/// The largest |a - b| over the rows of `a` whose time (to 1 ms) is also a time of `b`.
+fn max_deviation(ta: &[f64], a: &[f64], tb: &[f64], b: &[f64]) -> Option<f64> {
+    let key = |t: f64| (t * 1000.0).round() as i64;
+    let index: std::collections::HashMap<i64, f64> =
+        tb.iter().zip(b).map(|(t, v)| (key(*t), *v)).collect();
+    ta.iter()
+        .zip(a)
+        .filter_map(|(t, v)| index.get(&key(*t)).map(|w| (v - w).abs()))
+        .filter(|d| d.is_finite())
+        .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))))
+}
+
 /// Reads a CSV with a header row and a first column `time` (ours or NASA's) into a series.
 /// Cells that do not parse as numbers become NaN.
 pub fn read_csv(path: &Path) -> Result<TimeSeries, String> {
@@ -759,12 +858,17 @@ pub fn read_csv(path: &Path) -> Result<TimeSeries, String> {
         .map(|s| s.trim().to_string())
         .collect();
     if header.first().map(String::as_str) != Some("time") {
-        return Err(format!("{}: the first column is not `time`", path.display()));
+        return Err(format!(
+            "{}: the first column is not `time`",
+            path.display()
+        ));
     }
     let mut s = TimeSeries::with_capacity(header[1..].to_vec(), 0);
     let mut row = vec![f64::NAN; header.len() - 1];
     for line in lines.filter(|l| !l.trim().is_empty()) {
-        let mut cells = line.split(',').map(|c| c.trim().parse::<f64>().unwrap_or(f64::NAN));
+        let mut cells = line
+            .split(',')
+            .map(|c| c.trim().parse::<f64>().unwrap_or(f64::NAN));
         let t = cells.next().unwrap_or(f64::NAN);
         row.iter_mut().for_each(|v| *v = f64::NAN);
         for (v, c) in row.iter_mut().zip(cells) {
@@ -790,13 +894,12 @@ const COLORS: [RGBColor; 8] = [
 /// Points of a curve, finite only, reduced to at most [`MAX_POINTS`] by keeping the minimum
 /// and maximum of each bucket (so peaks survive).
 fn points(c: &Curve) -> Vec<(f64, f64)> {
-    let pts: Vec<(f64, f64)> = c
-        .x
-        .iter()
-        .zip(&c.y)
-        .filter(|(x, y)| x.is_finite() && y.is_finite())
-        .map(|(x, y)| (*x, *y))
-        .collect();
+    let pts: Vec<(f64, f64)> =
+        c.x.iter()
+            .zip(&c.y)
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
+            .map(|(x, y)| (*x, *y))
+            .collect();
     if pts.len() <= MAX_POINTS {
         return pts;
     }
@@ -870,15 +973,10 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
-    let curves: Vec<(usize, &Curve, Vec<(f64, f64)>)> = p
-        .curves
-        .iter()
-        .enumerate()
-        .map(|(i, c)| (i, c, points(c)))
-        .collect();
-    let (x0, x1) = range(curves.iter().flat_map(|c| c.2.iter().map(|p| p.0)));
-    let (y0, y1) = range(curves.iter().flat_map(|c| c.2.iter().map(|p| p.1)));
-    let (x0, x1) = if curves.iter().all(|c| c.2.is_empty()) {
+    let curves: Vec<(&Curve, Vec<(f64, f64)>)> = p.curves.iter().map(|c| (c, points(c))).collect();
+    let (x0, x1) = range(curves.iter().flat_map(|c| c.1.iter().map(|p| p.0)));
+    let (y0, y1) = range(curves.iter().flat_map(|c| c.1.iter().map(|p| p.1)));
+    let (x0, x1) = if curves.iter().all(|c| c.1.is_empty()) {
         (0.0, 1.0)
     } else {
         (x0, x1)
@@ -899,7 +997,7 @@ fn draw_panel<DB: DrawingBackend>(
                 String::new()
             }
         }
-        None => short(*v),
+        None => short(*v, y1 - y0),
     };
     chart
         .configure_mesh()
@@ -907,11 +1005,11 @@ fn draw_panel<DB: DrawingBackend>(
         .y_desc(&p.y_label)
         .label_style((FONT, 11))
         .axis_desc_style((FONT, 12))
-        .x_label_formatter(&|v| short(*v))
+        .x_label_formatter(&|v| short(*v, x1 - x0))
         .y_label_formatter(&fmt_y)
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
-    if curves.iter().all(|c| c.2.is_empty()) {
+    if curves.iter().all(|c| c.1.is_empty()) {
         area.draw_text(
             "no data",
             &(FONT, 14).into_font().color(&RGBColor(160, 0, 0)),
@@ -919,14 +1017,14 @@ fn draw_panel<DB: DrawingBackend>(
         )?;
         return Ok(());
     }
-    for (i, c, pts) in curves {
-        let color = COLORS[i % COLORS.len()];
+    for (i, (c, pts)) in curves.into_iter().enumerate() {
+        let color = COLORS[c.color.unwrap_or(i) % COLORS.len()];
         let style = match c.line {
-            Line::Solid => color.stroke_width(2),
+            Line::Solid | Line::Overlay => color.stroke_width(2),
             Line::Dashed | Line::Thin => color.stroke_width(1),
         };
         let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 16, y)], style);
-        if c.line == Line::Dashed {
+        if matches!(c.line, Line::Dashed | Line::Overlay) {
             chart
                 .draw_series(DashedLineSeries::new(pts, 6, 4, style))?
                 .label(&c.label)
@@ -938,6 +1036,9 @@ fn draw_panel<DB: DrawingBackend>(
                 .legend(legend);
         }
     }
+    if p.no_legend || (p.curves.len() == 1 && p.curves[0].label == p.title) {
+        return Ok(());
+    }
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
@@ -948,17 +1049,26 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-/// A compact tick label.
-fn short(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && !(1e-3..1e6).contains(&a) {
-        format!("{v:.2e}")
-    } else if a >= 100.0 || v == v.round() {
-        format!("{v:.0}")
-    } else if a >= 1.0 {
-        format!("{v:.2}")
+/// A compact tick label for a value on an axis spanning `span`: as many decimals as the
+/// tick spacing (about a tenth of the span) needs, scientific notation for tiny magnitudes.
+fn short(v: f64, span: f64) -> String {
+    let span = if span.is_finite() && span > 0.0 {
+        span
     } else {
-        format!("{v:.3}")
+        v.abs().max(1.0)
+    };
+    if v.abs() < span * 1e-9 {
+        return "0".into();
+    }
+    if v.abs().max(span) < 1e-3 {
+        return format!("{v:.2e}");
+    }
+    let decimals = (-(span / 10.0).log10()).ceil().clamp(0.0, 12.0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 
@@ -974,6 +1084,15 @@ mod tests {
             s.push(t, &v);
         }
         s
+    }
+
+    #[test]
+    fn tick_labels_follow_the_span() {
+        assert_eq!(short(-2.2e-16, 2.0), "0");
+        assert_eq!(short(0.5, 2.0), "0.5");
+        assert_eq!(short(20_925_646.5, 4.0), "20925646.5");
+        assert_eq!(short(3.0e-5, 6.0e-5), "3.00e-5");
+        assert_eq!(short(1500.0, 3000.0), "1500");
     }
 
     #[test]
@@ -994,7 +1113,10 @@ mod tests {
             series: &s,
             notes: Vec::new(),
         };
-        assert_eq!(d.col("gear.nose.force.z").unwrap().0, "gear.gear.nose.force.z");
+        assert_eq!(
+            d.col("gear.nose.force.z").unwrap().0,
+            "gear.gear.nose.force.z"
+        );
         assert_eq!(d.col("fms.state").unwrap().0, "fcs.fms.state");
         assert!(d.col("nose.force.z").is_none());
     }
@@ -1005,8 +1127,11 @@ mod tests {
         let c = Curve {
             label: String::new(),
             x: (0..n).map(|i| i as f64).collect(),
-            y: (0..n).map(|i| if i == 54_321 { 9.0 } else { 0.0 }).collect(),
+            y: (0..n)
+                .map(|i| if i == 54_321 { 9.0 } else { 0.0 })
+                .collect(),
             line: Line::Solid,
+            color: None,
         };
         let p = points(&c);
         assert!(p.len() <= MAX_POINTS + 2);
@@ -1017,9 +1142,21 @@ mod tests {
     fn dedicated_figures_with_missing_columns_do_not_panic() {
         let dir = std::env::temp_dir().join(format!("xtask-plot-test-{}", std::process::id()));
         let s = series(&["airframe.att.phi", "act.ema1.torque"], 50);
-        for name in ["force-fight", "rto", "city-pair", "autoland", "cruise-turn", "nesc-01", "other"] {
+        for name in [
+            "force-fight",
+            "rto",
+            "city-pair",
+            "autoland",
+            "cruise-turn",
+            "nesc-01",
+            "other",
+        ] {
             let files = plot(name, None, &s, &dir).unwrap();
-            assert!(files.iter().all(|f| f.metadata().is_ok_and(|m| m.len() > 0)));
+            assert!(
+                files
+                    .iter()
+                    .all(|f| f.metadata().is_ok_and(|m| m.len() > 0))
+            );
         }
         let empty = TimeSeries::default();
         plot("rto", None, &empty, &dir).unwrap();

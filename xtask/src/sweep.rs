@@ -70,7 +70,8 @@ pub struct RowResult {
 
 /// The command.
 pub fn sweep_cli(args: &[String]) -> Result<(), String> {
-    let usage = "usage: cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package]";
+    let usage =
+        "usage: cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package]";
     let (Some(name), Some(doe_path)) = (args.first(), args.get(1)) else {
         return Err(usage.into());
     };
@@ -100,8 +101,7 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
     if package {
         crate::package::package(None)?;
     }
-    let scenario =
-        Scenario::load(crate::run::scenario_path(name)).map_err(|e| e.to_string())?;
+    let scenario = Scenario::load(crate::run::scenario_path(name)).map_err(|e| e.to_string())?;
     let doe_path = PathBuf::from(doe_path);
     let doe = read_doe(&doe_path)?;
     let dir = out.join("sweep").join(&scenario.name);
@@ -117,9 +117,14 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
     let failed = results.iter().filter(|r| r.error.is_some()).count();
     let n = results.len();
     println!(
-        "{}: {n} runs ({failed} failed) on {threads} threads in {wall:.2} s wall: {:.1} runs per minute",
+        "{}: {n} runs ({failed} failed) on {} threads in {wall:.2} s wall: {:.1} runs per minute",
         scenario.name,
-        if wall > 0.0 { n as f64 * 60.0 / wall } else { 0.0 }
+        threads.clamp(1, n.max(1)),
+        if wall > 0.0 {
+            n as f64 * 60.0 / wall
+        } else {
+            0.0
+        }
     );
     println!("table: {}", table.display());
     for (r, (line, _)) in results.iter().zip(&doe.rows) {
@@ -142,7 +147,10 @@ fn parse_doe(text: &str) -> Result<Doe, String> {
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
     let (_, header) = lines.next().ok_or("no header row")?;
-    let columns: Vec<String> = split_csv(header).into_iter().map(|c| c.trim().to_string()).collect();
+    let columns: Vec<String> = split_csv(header)
+        .into_iter()
+        .map(|c| c.trim().to_string())
+        .collect();
     if columns.iter().any(String::is_empty) {
         return Err("an empty column name in the header".into());
     }
@@ -153,7 +161,10 @@ fn parse_doe(text: &str) -> Result<Doe, String> {
     }
     let mut rows = Vec::new();
     for (n, line) in lines {
-        let cells: Vec<String> = split_csv(line).into_iter().map(|c| c.trim().to_string()).collect();
+        let cells: Vec<String> = split_csv(line)
+            .into_iter()
+            .map(|c| c.trim().to_string())
+            .collect();
         if cells.len() != columns.len() {
             return Err(format!(
                 "line {}: {} cells for {} columns",
@@ -222,7 +233,9 @@ fn targets(scenario: &Scenario, doe: &Doe) -> Result<Vec<Target>, String> {
             )
         })?;
         if mds[fmu].is_none() {
-            let path = scenario.fmus[fmu].resolved_path().map_err(|e| e.to_string())?;
+            let path = scenario.fmus[fmu]
+                .resolved_path()
+                .map_err(|e| e.to_string())?;
             mds[fmu] = Some(master::fmu::read_model_description(&path).map_err(|e| e.to_string())?);
         }
         let md = mds[fmu].as_ref().ok_or("model description")?;
@@ -495,10 +508,19 @@ mod tests {
     #[test]
     fn cells_convert_by_type() {
         assert_eq!(param_value("2", VarType::Real), Ok(ParamValue::Real(2.0)));
-        assert_eq!(param_value("2.0", VarType::Integer), Ok(ParamValue::Integer(2)));
-        assert_eq!(param_value("3", VarType::Enumeration), Ok(ParamValue::Integer(3)));
+        assert_eq!(
+            param_value("2.0", VarType::Integer),
+            Ok(ParamValue::Integer(2))
+        );
+        assert_eq!(
+            param_value("3", VarType::Enumeration),
+            Ok(ParamValue::Integer(3))
+        );
         assert!(param_value("2.5", VarType::Integer).is_err());
-        assert_eq!(param_value("1", VarType::Boolean), Ok(ParamValue::Boolean(true)));
+        assert_eq!(
+            param_value("1", VarType::Boolean),
+            Ok(ParamValue::Boolean(true))
+        );
         assert_eq!(
             param_value("a320", VarType::String),
             Ok(ParamValue::String("a320".into()))

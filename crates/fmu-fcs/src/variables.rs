@@ -546,7 +546,7 @@ pub const VARIABLES: &[VarSpec] = &[
         "rad",
         "Localizer deviation, positive aircraft right of the course",
     )
-    .range(-FRAC_PI_2, FRAC_PI_2)
+    .range(-PI, PI)
     .display("deg"),
     input(
         "ils.gs_dev",
@@ -555,7 +555,7 @@ pub const VARIABLES: &[VarSpec] = &[
         "rad",
         "Glide-slope deviation, positive aircraft above the path",
     )
-    .range(-FRAC_PI_2, FRAC_PI_2)
+    .range(-PI, PI)
     .display("deg"),
     VarSpec::boolean("ils.valid", vr::ILS_VALID)
         .input()

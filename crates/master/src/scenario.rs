@@ -184,6 +184,11 @@ pub struct Scenario {
     pub coupling: Coupling,
     /// Stepping order: indices into `fmus` (declaration order unless `order` is given).
     pub order: Vec<usize>,
+    /// Sequential initialization order (`init_order`): each instance exits initialization
+    /// mode in this order, with its connected inputs from the instances before it set while
+    /// it is in initialization mode. `None`: all instances initialise with their start
+    /// values, then one exchange in stepping order.
+    pub init_order: Option<Vec<usize>>,
     /// The FMU instances.
     pub fmus: Vec<FmuSpec>,
     /// The connections.
@@ -208,6 +213,9 @@ struct RawScenario {
     tolerance: Option<Spanned<f64>>,
     coupling: Option<Spanned<String>>,
     order: Option<Vec<Spanned<String>>>,
+    init_order: Option<Vec<Spanned<String>>>,
+    #[serde(default)]
+    include: Vec<Spanned<String>>,
     #[serde(default)]
     fmu: Vec<Spanned<RawFmu>>,
     #[serde(default)]
@@ -217,13 +225,25 @@ struct RawScenario {
     output: Option<RawOutput>,
 }
 
+/// An included file (`include = ["..."]`): FMUs, connections and orders only.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInclude {
+    description: Option<String>,
+    order: Option<Vec<Spanned<String>>>,
+    init_order: Option<Vec<Spanned<String>>>,
+    #[serde(default)]
+    fmu: Vec<Spanned<RawFmu>>,
+    #[serde(default)]
+    connection: Vec<Spanned<RawConnection>>,
+}
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawFmu {
     name: Spanned<String>,
-    path: Spanned<String>,
-    #[serde(default)]
-    logging: bool,
+    path: Option<Spanned<String>>,
+    logging: Option<bool>,
     #[serde(default)]
     parameters: BTreeMap<String, Spanned<toml::Value>>,
 }
@@ -296,6 +316,68 @@ fn scenario_err(location: Location, message: impl Into<String>) -> Error {
     }
 }
 
+/// A TOML syntax or shape error of `text` (read from `lines.file`), with its line and key.
+fn syntax_err(lines: &Lines<'_>, text: &str, e: &toml::de::Error) -> Error {
+    let line = e.span().map(|s| lines.line(s.start));
+    // The key written on the offending line, if there is one.
+    let field = line
+        .and_then(|l| text.lines().nth(l - 1))
+        .and_then(|l| l.split_once('=').map(|(k, _)| k.trim().to_owned()))
+        .unwrap_or_default();
+    scenario_err(
+        Location {
+            file: lines.file.to_path_buf(),
+            line,
+            field,
+        },
+        e.message().trim_end().to_owned(),
+    )
+}
+
+/// An `[[fmu]]` entry after merging an including file's entry of the same name into it.
+struct RawFmuMerged {
+    name: Spanned<String>,
+    span: std::ops::Range<usize>,
+    /// (source of the path, path).
+    path: Option<(usize, Spanned<String>)>,
+    logging: bool,
+    /// key → (source, index of the entry in its file, value).
+    parameters: BTreeMap<String, (usize, usize, Spanned<toml::Value>)>,
+}
+
+impl RawFmuMerged {
+    fn from_entry(f: Spanned<RawFmu>, src: usize, index: usize) -> Self {
+        let span = f.span();
+        let f = f.into_inner();
+        RawFmuMerged {
+            name: f.name,
+            span,
+            path: f.path.map(|p| (src, p)),
+            logging: f.logging.unwrap_or(false),
+            parameters: f
+                .parameters
+                .into_iter()
+                .map(|(k, v)| (k, (src, index, v)))
+                .collect(),
+        }
+    }
+
+    /// Merge the including file's entry `f` (source `src`): its path, logging flag and
+    /// parameters override.
+    fn merge(&mut self, f: Spanned<RawFmu>, src: usize, index: usize) {
+        let f = f.into_inner();
+        if let Some(p) = f.path {
+            self.path = Some((src, p));
+        }
+        if let Some(l) = f.logging {
+            self.logging = l;
+        }
+        for (k, v) in f.parameters {
+            self.parameters.insert(k, (src, index, v));
+        }
+    }
+}
+
 /// The nearest ancestor of `start` whose `Cargo.toml` declares `[workspace]`.
 fn workspace_root(start: &Path) -> Option<PathBuf> {
     let mut dir = Some(start);
@@ -333,22 +415,7 @@ impl Scenario {
     /// `file`'s directory, then against the enclosing Cargo workspace root).
     pub fn parse(text: &str, file: &Path) -> Result<Scenario, Error> {
         let lines = Lines::new(file, text);
-        let raw: RawScenario = toml::from_str(text).map_err(|e| {
-            let line = e.span().map(|s| lines.line(s.start));
-            // The key written on the offending line, if there is one.
-            let field = line
-                .and_then(|l| text.lines().nth(l - 1))
-                .and_then(|l| l.split_once('=').map(|(k, _)| k.trim().to_owned()))
-                .unwrap_or_default();
-            scenario_err(
-                Location {
-                    file: file.to_path_buf(),
-                    line,
-                    field,
-                },
-                e.message().trim_end().to_owned(),
-            )
-        })?;
+        let raw: RawScenario = toml::from_str(text).map_err(|e| syntax_err(&lines, text, &e))?;
         let whole = Location {
             file: file.to_path_buf(),
             line: None,
@@ -357,17 +424,105 @@ impl Scenario {
         let base_dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
         let workspace = workspace_root(&base_dir);
 
+        // ---- included files (FMUs and connections first, parameters merged by instance)
+        let mut inc_paths: Vec<PathBuf> = Vec::new();
+        let mut inc_texts: Vec<String> = Vec::new();
+        for (i, inc) in raw.include.iter().enumerate() {
+            let location = lines.at(inc.span(), format!("include[{i}]"));
+            let written = PathBuf::from(inc.get_ref());
+            let cand = if written.is_absolute() {
+                written.clone()
+            } else {
+                base_dir.join(&written)
+            };
+            if !cand.is_file() {
+                return Err(Error::MissingFile {
+                    what: "included scenario file".into(),
+                    path: written,
+                    tried: vec![cand],
+                    location: Some(location),
+                });
+            }
+            let t = std::fs::read_to_string(&cand).map_err(io_err(&cand))?;
+            inc_paths.push(std::fs::canonicalize(&cand).unwrap_or(cand));
+            inc_texts.push(t);
+        }
+        let inc_lines: Vec<Lines<'_>> = inc_paths
+            .iter()
+            .zip(&inc_texts)
+            .map(|(p, t)| Lines::new(p, t))
+            .collect();
+        let mut includes: Vec<RawInclude> = Vec::new();
+        for (l, t) in inc_lines.iter().zip(&inc_texts) {
+            includes.push(toml::from_str(t).map_err(|e| syntax_err(l, t, &e))?);
+        }
+        // Every source: its lines, and its directory for relative FMU paths.
+        let mut srcs: Vec<(&Lines<'_>, PathBuf)> = inc_lines
+            .iter()
+            .map(|l| (l, l.file.parent().map(Path::to_path_buf).unwrap_or_default()))
+            .collect();
+        srcs.push((&lines, base_dir.clone()));
+        let main_src = srcs.len() - 1;
+
+        // (source, index in its file, entry); the including file's entries with the name of
+        // an included entry are merged into it.
+        let mut entries: Vec<(usize, usize, RawFmuMerged)> = Vec::new();
+        let mut raw_conns: Vec<(usize, usize, Spanned<RawConnection>)> = Vec::new();
+        let mut raw_order: Option<(usize, Vec<Spanned<String>>)> = None;
+        let mut raw_init_order: Option<(usize, Vec<Spanned<String>>)> = None;
+        let mut description = None;
+        for (si, inc) in includes.into_iter().enumerate() {
+            for (i, f) in inc.fmu.into_iter().enumerate() {
+                entries.push((si, i, RawFmuMerged::from_entry(f, si, i)));
+            }
+            for (i, c) in inc.connection.into_iter().enumerate() {
+                raw_conns.push((si, i, c));
+            }
+            if let Some(o) = inc.order {
+                raw_order = Some((si, o));
+            }
+            if let Some(o) = inc.init_order {
+                raw_init_order = Some((si, o));
+            }
+            if inc.description.is_some() {
+                description = inc.description;
+            }
+        }
+        let n_included = entries.len();
+        for (i, f) in raw.fmu.into_iter().enumerate() {
+            let name = f.get_ref().name.get_ref().clone();
+            if let Some(e) = entries[..n_included]
+                .iter_mut()
+                .find(|(_, _, e)| e.name.get_ref() == &name)
+            {
+                e.2.merge(f, main_src, i);
+            } else {
+                entries.push((main_src, i, RawFmuMerged::from_entry(f, main_src, i)));
+            }
+        }
+        for (i, c) in raw.connection.into_iter().enumerate() {
+            raw_conns.push((main_src, i, c));
+        }
+        if let Some(o) = raw.order {
+            raw_order = Some((main_src, o));
+        }
+        if let Some(o) = raw.init_order {
+            raw_init_order = Some((main_src, o));
+        }
+        if raw.description.is_some() {
+            description = raw.description;
+        }
+
         // ---- FMUs
-        if raw.fmu.is_empty() {
+        if entries.is_empty() {
             return Err(scenario_err(
                 whole.with_field("fmu"),
                 "the scenario has no [[fmu]] entries",
             ));
         }
         let mut fmus: Vec<FmuSpec> = Vec::new();
-        for (i, f) in raw.fmu.into_iter().enumerate() {
-            let fspan = f.span();
-            let f = f.into_inner();
+        for (si, i, f) in entries {
+            let (lines, _) = &srcs[si];
             let field = format!("fmu[{i}].name");
             let name = f.name.get_ref().clone();
             if name.is_empty() || name.contains('.') || name.contains(char::is_whitespace) {
@@ -382,12 +537,19 @@ impl Scenario {
                     format!("duplicate instance name \"{name}\""),
                 ));
             }
-            let written = PathBuf::from(f.path.get_ref());
+            let Some((psrc, path)) = &f.path else {
+                return Err(scenario_err(
+                    lines.at(f.span.clone(), format!("fmu[{i}].path")),
+                    format!("[[fmu]] \"{name}\" has no path (and no included entry of that name)"),
+                ));
+            };
+            let pdir = &srcs[*psrc].1;
+            let written = PathBuf::from(path.get_ref());
             let mut candidates = Vec::new();
             if written.is_absolute() {
                 candidates.push(written.clone());
             } else {
-                candidates.push(base_dir.join(&written));
+                candidates.push(pdir.join(&written));
                 if let Some(ws) = &workspace {
                     candidates.push(ws.join(&written));
                 }
@@ -400,8 +562,10 @@ impl Scenario {
                 }
             }
             let mut parameters = Vec::new();
-            for (key, value) in f.parameters {
-                let location = lines.at(value.span(), format!("fmu[{i}].parameters.{key}"));
+            for (key, (vsrc, vi, value)) in f.parameters {
+                let location = srcs[vsrc]
+                    .0
+                    .at(value.span(), format!("fmu[{vi}].parameters.{key}"));
                 let v = match value.into_inner() {
                     toml::Value::Float(x) => ParamValue::Real(x),
                     toml::Value::Integer(x) => ParamValue::Integer(x),
@@ -428,7 +592,7 @@ impl Scenario {
                 candidates,
                 parameters,
                 logging: f.logging,
-                location: lines.at(fspan, format!("fmu[{i}]")),
+                location: lines.at(f.span.clone(), format!("fmu[{i}]")),
             });
         }
         let names: Vec<String> = fmus.iter().map(|f| f.name.clone()).collect();
@@ -452,12 +616,19 @@ impl Scenario {
                 })
             }
         };
-        let var_ref = |s: &Spanned<String>, field: String| -> Result<Located<VarRef>, Error> {
+        let var_ref_in = |lines: &Lines<'_>,
+                          s: &Spanned<String>,
+                          field: String|
+         -> Result<Located<VarRef>, Error> {
             let location = lines.at(s.span(), field);
             let r = VarRef::parse(s.get_ref()).map_err(|e| scenario_err(location.clone(), e))?;
             check_instance(&r, &location)?;
             Ok(Located { value: r, location })
         };
+        let var_ref =
+            |s: &Spanned<String>, field: String| -> Result<Located<VarRef>, Error> {
+                var_ref_in(&lines, s, field)
+            };
         let condition = |s: &Spanned<String>, field: String| -> Result<Located<Condition>, Error> {
             let location = lines.at(s.span(), field);
             let c = Condition::parse(s.get_ref()).map_err(|e| {
@@ -472,10 +643,11 @@ impl Scenario {
         // ---- connections
         let mut connections = Vec::new();
         let mut driven: HashSet<VarRef> = HashSet::new();
-        for (i, c) in raw.connection.iter().enumerate() {
+        for (si, i, c) in &raw_conns {
+            let l = srcs[*si].0;
             let c_in = c.get_ref();
-            let from = var_ref(&c_in.from, format!("connection[{i}].from"))?;
-            let to = var_ref(&c_in.to, format!("connection[{i}].to"))?;
+            let from = var_ref_in(l, &c_in.from, format!("connection[{i}].from"))?;
+            let to = var_ref_in(l, &c_in.to, format!("connection[{i}].to"))?;
             if !driven.insert(to.value.clone()) {
                 return Err(scenario_err(
                     to.location,
@@ -485,7 +657,7 @@ impl Scenario {
             connections.push(ConnectionSpec {
                 from: from.value,
                 to: to.value,
-                location: lines.at(c.span(), format!("connection[{i}]")),
+                location: l.at(c.span(), format!("connection[{i}]")),
             });
         }
 
@@ -523,44 +695,57 @@ impl Scenario {
                 }
             },
         };
-        let order = match &raw.order {
-            None => (0..fmus.len()).collect(),
-            Some(list) => {
-                let mut order = Vec::new();
-                for (i, n) in list.iter().enumerate() {
-                    let location = lines.at(n.span(), format!("order[{i}]"));
-                    let Some(idx) = names.iter().position(|x| x == n.get_ref()) else {
-                        return Err(Error::UnknownInstance {
-                            name: n.get_ref().clone(),
-                            known: names.clone(),
-                            location: Some(location),
-                        });
-                    };
-                    if order.contains(&idx) {
-                        return Err(scenario_err(
-                            location,
-                            format!("\"{}\" appears twice in order", n.get_ref()),
-                        ));
-                    }
-                    order.push(idx);
-                }
-                if order.len() != fmus.len() {
-                    let missing: Vec<&str> = names
-                        .iter()
-                        .enumerate()
-                        .filter(|(i, _)| !order.contains(i))
-                        .map(|(_, n)| n.as_str())
-                        .collect();
+        let parse_order = |list: &(usize, Vec<Spanned<String>>),
+                           key: &str|
+         -> Result<Vec<usize>, Error> {
+            let (si, list) = list;
+            let l = srcs[*si].0;
+            let mut order = Vec::new();
+            for (i, n) in list.iter().enumerate() {
+                let location = l.at(n.span(), format!("{key}[{i}]"));
+                let Some(idx) = names.iter().position(|x| x == n.get_ref()) else {
+                    return Err(Error::UnknownInstance {
+                        name: n.get_ref().clone(),
+                        known: names.clone(),
+                        location: Some(location),
+                    });
+                };
+                if order.contains(&idx) {
                     return Err(scenario_err(
-                        whole.with_field("order"),
-                        format!(
-                            "order must list every instance; missing: {}",
-                            missing.join(", ")
-                        ),
+                        location,
+                        format!("\"{}\" appears twice in {key}", n.get_ref()),
                     ));
                 }
-                order
+                order.push(idx);
             }
+            if order.len() != fmus.len() {
+                let missing: Vec<&str> = names
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| !order.contains(i))
+                    .map(|(_, n)| n.as_str())
+                    .collect();
+                let at = list.first().map_or_else(
+                    || whole.with_field(key),
+                    |n| l.at(n.span(), key.to_owned()),
+                );
+                return Err(scenario_err(
+                    at,
+                    format!(
+                        "{key} must list every instance; missing: {}",
+                        missing.join(", ")
+                    ),
+                ));
+            }
+            Ok(order)
+        };
+        let order = match &raw_order {
+            None => (0..fmus.len()).collect(),
+            Some(list) => parse_order(list, "order")?,
+        };
+        let init_order = match &raw_init_order {
+            None => None,
+            Some(list) => Some(parse_order(list, "init_order")?),
         };
 
         // ---- step
@@ -668,12 +853,13 @@ impl Scenario {
         Ok(Scenario {
             name,
             file: file.to_path_buf(),
-            description: raw.description,
+            description,
             start_time,
             stop_time,
             tolerance: raw.tolerance.map(|t| t.into_inner()),
             coupling,
             order,
+            init_order,
             fmus,
             connections,
             step: StepSpec {
@@ -888,5 +1074,81 @@ to = "spring.x"
                 .to_string()
                 .contains("scenario: file")
         );
+    }
+
+    #[test]
+    fn include_prepends_and_merges() {
+        let dir = std::env::temp_dir().join(format!("master-include-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("system.toml"),
+            "order = [\"spring\", \"mass\"]\ninit_order = [\"mass\", \"spring\"]\n\n[[fmu]]\nname = \"mass\"\npath = \"fmus/Mass.fmu\"\n[fmu.parameters]\nm = 2\nk = 3\n\n[[fmu]]\nname = \"spring\"\npath = \"/abs/Spring.fmu\"\n\n[[connection]]\nfrom = \"spring.F\"\nto = \"mass.F\"\n",
+        )
+        .unwrap();
+        let main = "include = [\"system.toml\"]\nstop_time = 1\n[step]\nsize = 0.1\n\n[[fmu]]\nname = \"mass\"\n[fmu.parameters]\nk = 5\n\n[[fmu]]\nname = \"extra\"\npath = \"x.fmu\"\n\n[[connection]]\nfrom = \"mass.x\"\nto = \"spring.x\"\n";
+        // The included order lacks "extra": the error names the included file and line.
+        let e = Scenario::parse(main, &dir.join("main.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("system.toml:1 (order)") && e.contains("missing: extra"),
+            "{e}"
+        );
+        let bad = main.replace("[[fmu]]\nname = \"extra\"\npath = \"x.fmu\"\n", "");
+        let s = Scenario::parse(&bad, &dir.join("main.toml")).unwrap();
+        let names: Vec<&str> = s.fmus.iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names, ["mass", "spring"]);
+        assert_eq!(s.fmus[0].candidates[0], dir.join("fmus/Mass.fmu"));
+        let p = |k: &str| {
+            s.fmus[0]
+                .parameters
+                .iter()
+                .find(|p| p.value.0 == k)
+                .unwrap()
+                .clone()
+        };
+        assert_eq!(p("m").value.1, ParamValue::Integer(2));
+        assert!(p("m").location.file.ends_with("system.toml"));
+        assert_eq!(p("m").location.line, Some(8));
+        assert_eq!(p("k").value.1, ParamValue::Integer(5));
+        assert!(p("k").location.file.ends_with("main.toml"));
+        assert_eq!(p("k").location.line, Some(9));
+        assert_eq!(s.connections.len(), 2);
+        assert_eq!(s.connections[0].from.to_string(), "spring.F");
+        assert!(s.connections[0].location.file.ends_with("system.toml"));
+        assert_eq!(s.connections[1].from.to_string(), "mass.x");
+        assert_eq!(s.order, vec![1, 0]);
+        assert_eq!(s.init_order, Some(vec![0, 1]));
+        let e = Scenario::parse(
+            &bad.replace("from = \"mass.x\"", "from = \"mas.x\""),
+            &dir.join("main.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("main.toml:13 (connection[0].from)"), "{e}");
+        std::fs::write(
+            dir.join("system.toml"),
+            "[[fmu]]\nname = \"mass\"\npath = 3\n",
+        )
+        .unwrap();
+        let e = Scenario::parse(&bad, &dir.join("main.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("system.toml:3"), "{e}");
+        let e = Scenario::parse(
+            "include = [\"nope.toml\"]\nstop_time = 1\n[step]\nsize = 0.1\n",
+            &dir.join("main.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("nope.toml"), "{e}");
+        let e = Scenario::parse(
+            "stop_time = 1\n[step]\nsize = 0.1\n[[fmu]]\nname = \"a\"\n",
+            &dir.join("main.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("main.toml:4 (fmu[0].path)"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -763,7 +763,15 @@ impl Simulation {
         };
 
         // ---- initialization
-        for node in &mut self.nodes {
+        // With `init_order`, each instance is initialised in turn and gets the outputs of the
+        // instances initialised before it as inputs while in initialization mode.
+        let init_seq: Vec<usize> = match &self.scenario.init_order {
+            Some(o) => o.clone(),
+            None => (0..self.nodes.len()).collect(),
+        };
+        let sequential = self.scenario.init_order.is_some();
+        for &i in &init_seq {
+            let node = &mut self.nodes[i];
             node.inst.set_error_time(Some(start));
             if self.ran {
                 node.inst.reset().map_err(|e| at(e, start))?;
@@ -793,9 +801,18 @@ impl Simulation {
                         other => other,
                     })?;
             }
+            if sequential {
+                // Inputs from instances not yet initialised still hold their start values.
+                self.set_inputs(i).map_err(|e| at(e, start))?;
+            }
+            let node = &mut self.nodes[i];
             node.inst
                 .exit_initialization_mode()
                 .map_err(|e| at(e, start))?;
+            if sequential {
+                self.get_outputs(i).map_err(|e| at(e, start))?;
+                self.scatter(i).map_err(|e| at(e, start))?;
+            }
         }
         let order = self.scenario.order.clone();
         for &i in &order {

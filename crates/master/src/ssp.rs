@@ -143,7 +143,7 @@ pub fn system_structure_xml(
                     found: value.type_name().to_owned(),
                     location: Some(p.location.clone()),
                 };
-                let element = match (var.var_type, value) {
+                let element = match (var.var_type.access_type(), value) {
                     (VarType::Real, ParamValue::Real(v)) => format!(r#"<ssv:Real value="{v:?}"/>"#),
                     (VarType::Real, ParamValue::Integer(v)) => {
                         format!(r#"<ssv:Real value="{:?}"/>"#, *v as f64)

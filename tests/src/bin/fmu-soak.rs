@@ -47,19 +47,27 @@ fn main() -> ExitCode {
     let mut rss_after_first = 0;
     for i in 0..count {
         let r = (|| -> Result<(), String> {
-            let mut inst = fmu.instantiate(&format!("soak{i}")).map_err(|e| e.to_string())?;
-            inst.setup_experiment(None, 0.0, None).map_err(|e| e.to_string())?;
-            inst.enter_initialization_mode().map_err(|e| e.to_string())?;
+            let mut inst = fmu
+                .instantiate(&format!("soak{i}"))
+                .map_err(|e| e.to_string())?;
+            inst.setup_experiment(None, 0.0, None)
+                .map_err(|e| e.to_string())?;
+            inst.enter_initialization_mode()
+                .map_err(|e| e.to_string())?;
             inst.exit_initialization_mode().map_err(|e| e.to_string())?;
             for k in 0..n {
-                let st = inst.do_step(k as f64 * step, step, true).map_err(|e| e.to_string())?;
+                let st = inst
+                    .do_step(k as f64 * step, step, true)
+                    .map_err(|e| e.to_string())?;
                 if st != master::Status::Ok {
                     break;
                 }
             }
             let s = inst.get_fmu_state().map_err(|e| e.to_string())?;
             let bytes = inst.serialize_fmu_state(&s).map_err(|e| e.to_string())?;
-            let s2 = inst.deserialize_fmu_state(&bytes).map_err(|e| e.to_string())?;
+            let s2 = inst
+                .deserialize_fmu_state(&bytes)
+                .map_err(|e| e.to_string())?;
             inst.set_fmu_state(&s2).map_err(|e| e.to_string())?;
             inst.free_fmu_state(s).map_err(|e| e.to_string())?;
             inst.free_fmu_state(s2).map_err(|e| e.to_string())?;
