@@ -78,7 +78,7 @@ pub mod fmi {
         // SAFETY: the kit always calls the logger with format "%s" and one C string.
         let fmt = unsafe { std::ffi::CStr::from_ptr(format) };
         assert_eq!(fmt.to_bytes(), b"%s", "the kit must log with format %s");
-        let msg: *const c_char = unsafe { args.arg::<*const c_char>() };
+        let msg: *const c_char = unsafe { args.next_arg::<*const c_char>() };
         let text = unsafe { std::ffi::CStr::from_ptr(msg) }.to_string_lossy();
         if text.contains("non-finite value") || text.contains("is non-finite (") {
             NON_FINITE.with(|f| *f.borrow_mut() = Some(text.into_owned()));

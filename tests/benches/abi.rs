@@ -89,5 +89,33 @@ fn master_overhead(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(&work);
 }
 
-criterion_group!(benches, abi, master_overhead);
+/// The airframe alone in trimmed cruise (its default parameters) at a 20 ms
+/// communication step, through its C ABI: one simulated minute per iteration
+/// (aim: one simulated hour under 0.1 s, i.e. a real-time factor ≥ 36,000).
+fn airframe_cruise(c: &mut Criterion) {
+    let Some(path) = tests::packaged("Airframe") else {
+        eprintln!("target/fmu/Airframe.fmu missing: run `cargo xtask package` first");
+        return;
+    };
+    let fmu = Fmu::load(&path).expect("load Airframe.fmu");
+    let mut inst = fmu.instantiate("cruise").expect("instantiate");
+    inst.setup_experiment(None, 0.0, None).expect("setup");
+    inst.enter_initialization_mode().expect("enter");
+    inst.exit_initialization_mode().expect("exit");
+    let h = 0.02;
+    let mut t = 0.0;
+    let mut group = c.benchmark_group("airframe");
+    group.sample_size(20);
+    group.bench_function("cruise, 60 s simulated at 20 ms", |b| {
+        b.iter(|| {
+            for _ in 0..3000 {
+                inst.do_step(t, h, true).expect("step");
+                t += h;
+            }
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, abi, master_overhead, airframe_cruise);
 criterion_main!(benches);

@@ -485,7 +485,13 @@ fn table_csv(doe: &Doe, results: &[RowResult]) -> String {
             out.push_str(&r.metrics.get(k).map(cell).unwrap_or_default());
         }
         out.push(',');
-        out.push_str(&quote(r.error.as_deref().unwrap_or("")));
+        let error = r.error.as_deref().unwrap_or("");
+        let error: Vec<&str> = error
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect();
+        out.push_str(&quote(&error.join(" | ")));
         out.push('\n');
     }
     out

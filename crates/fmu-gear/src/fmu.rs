@@ -77,6 +77,12 @@ impl LandingGear {
     }
 }
 
+/// Initial settling at the held initial pose: 300 steps of 10 ms (3 s, about three periods of
+/// the slowest strut mode with the airframe held, so the struts come to rest).
+const SETTLE_STEPS: usize = 300;
+/// Step of the initial settling (s).
+const SETTLE_DT: f64 = 0.01;
+
 impl CoSimModel for LandingGear {
     const INFO: ModelInfo = ModelInfo {
         model_identifier: "LandingGear",
@@ -148,8 +154,19 @@ impl CoSimModel for LandingGear {
         gear.anti_skid = AntiSkid::from_code(a).ok_or_else(|| {
             FmuError::Error(format!("parameter `antiskid.type`: unknown value {a}"))
         })?;
-        // wheels start rolling with the initial ground speed (take-off or landing roll started at speed)
         let inputs = Self::inputs(v);
+        // Settle the struts and tyres at the initial pose, with the airframe held still, so that
+        // the initial outputs are the supporting force and the (debounced) WOW of an aircraft
+        // standing on its gear: the flight control decides its initial state from them. In the
+        // air nothing touches and this changes nothing but the gear's internal clock.
+        let mut held = inputs;
+        held.kin.vel = [0.0; 3];
+        held.kin.rates = [0.0; 3];
+        for _ in 0..SETTLE_STEPS {
+            gear.step(&held, SETTLE_DT);
+        }
+        gear.reset_time();
+        // wheels start rolling with the initial ground speed (take-off or landing roll started at speed)
         gear.spin_wheels_to(&inputs.kin);
         self.gear = gear;
         self.write(v);

@@ -274,6 +274,11 @@ impl GearSet {
         self.time
     }
 
+    /// Set the time advanced so far back to 0 (after an initial settling).
+    pub fn reset_time(&mut self) {
+        self.time = 0.0;
+    }
+
     /// Set every wheel to free rolling at the ground speed implied by `kin` (use at initialisation of a
     /// rolling aircraft, e.g. a take-off or rejected take-off started at speed).
     pub fn spin_wheels_to(&mut self, kin: &Kinematics) {

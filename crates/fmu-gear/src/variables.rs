@@ -242,7 +242,7 @@ pub const VARIABLES: &[VarSpec] = &[
         .describe("Body yaw rate relative to the runway"),
     VarSpec::real("mass.cg.x", vr::MASS_CG_X)
         .input()
-        .start_real(-16.48)
+        .start_real(-17.665)
         .range(-200.0, 200.0)
         .unit("m")
         .describe("CG x relative to the structural reference R"),
@@ -254,7 +254,7 @@ pub const VARIABLES: &[VarSpec] = &[
         .describe("CG y relative to R"),
     VarSpec::real("mass.cg.z", vr::MASS_CG_Z)
         .input()
-        .start_real(1.016)
+        .start_real(1.616)
         .range(-200.0, 200.0)
         .unit("m")
         .describe("CG z relative to R"),
