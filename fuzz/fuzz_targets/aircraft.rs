@@ -20,9 +20,15 @@ fn base() -> &'static PathBuf {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let Some((&sel, rest)) = data.split_first() else { return };
+    let Some((&sel, rest)) = data.split_first() else {
+        return;
+    };
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/aircraft");
-    let src = root.join(if sel & 0x80 != 0 { "nesc-sphere" } else { "a320" });
+    let src = root.join(if sel & 0x80 != 0 {
+        "nesc-sphere"
+    } else {
+        "a320"
+    });
     let dir = base().join("ac");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();

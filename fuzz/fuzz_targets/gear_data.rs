@@ -6,6 +6,9 @@ fuzz_target!(|data: &[u8]| {
     let text = fuzzkit::text_input(data);
     if let Err(e) = fmu_gear::GearData::from_toml_str(&text, "fuzz/gear.toml") {
         let msg = e.to_string();
-        assert!(msg.contains("fuzz/gear.toml"), "error does not name the file: {msg}");
+        assert!(
+            msg.contains("fuzz/gear.toml"),
+            "error does not name the file: {msg}"
+        );
     }
 });

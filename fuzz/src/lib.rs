@@ -59,10 +59,10 @@ pub fn text_input(data: &[u8]) -> String {
 pub mod fmi {
     //! The FMI call-surface driver.
     use super::Bytes;
+    use build_fmu::CoSimModel;
     use build_fmu::abi;
     use build_fmu::types::*;
     use build_fmu::variables::{Start, VarSpec, VarType};
-    use build_fmu::CoSimModel;
     use std::ffi::{CString, c_char, c_void};
     use std::path::Path;
 
@@ -74,7 +74,10 @@ pub mod fmi {
         format: Fmi2String,
         mut args: ...
     ) {
-        assert!((0..=4).contains(&status), "logger called with status {status}");
+        assert!(
+            (0..=4).contains(&status),
+            "logger called with status {status}"
+        );
         // SAFETY: the kit always calls the logger with format "%s" and one C string.
         let fmt = unsafe { std::ffi::CStr::from_ptr(format) };
         assert_eq!(fmt.to_bytes(), b"%s", "the kit must log with format %s");
@@ -159,7 +162,11 @@ pub mod fmi {
         for _ in 0..n {
             let sel = b.u8();
             if sel >= 240 || of_type.is_empty() {
-                let vr = if sel % 2 == 0 { b.u32() } else { of_type.len() as u32 + (sel % 4) as u32 };
+                let vr = if sel % 2 == 0 {
+                    b.u32()
+                } else {
+                    of_type.len() as u32 + (sel % 4) as u32
+                };
                 r.push(vr);
                 s.push(None);
             } else {
@@ -172,7 +179,10 @@ pub mod fmi {
     }
 
     fn n_of(vars: &[VarSpec], t: u8) -> Vec<u32> {
-        vars.iter().filter(|v| is_type(v, t)).map(|v| v.vr).collect()
+        vars.iter()
+            .filter(|v| is_type(v, t))
+            .map(|v| v.vr)
+            .collect()
     }
 
     /// Drive one instance of `M` through a random sequence of FMI calls.
@@ -197,22 +207,37 @@ pub mod fmi {
         let bad_uri = c"http://example.invalid/x%zz";
         let c = unsafe {
             abi::instantiate::<M>(
-                if how == 1 { std::ptr::null() } else { name.as_ptr() },
+                if how == 1 {
+                    std::ptr::null()
+                } else {
+                    name.as_ptr()
+                },
                 if how == 2 { 0 } else { FMI2_COSIMULATION },
-                if how == 3 { bad_guid.as_ptr() } else { guid.as_ptr() },
+                if how == 3 {
+                    bad_guid.as_ptr()
+                } else {
+                    guid.as_ptr()
+                },
                 match how {
                     4 => bad_uri.as_ptr(),
                     5 => std::ptr::null(),
                     _ => uri.as_ptr(),
                 },
-                if how == 6 { std::ptr::null() } else { &functions },
+                if how == 6 {
+                    std::ptr::null()
+                } else {
+                    &functions
+                },
                 0,
                 (how & 0x80 != 0) as i32,
             )
         };
         if c.is_null() {
             // Valid arguments (how == 0 or > 6) must give an instance.
-            assert!((1..=6).contains(&how), "fmi2Instantiate failed with valid arguments");
+            assert!(
+                (1..=6).contains(&how),
+                "fmi2Instantiate failed with valid arguments"
+            );
             return;
         }
         let reals = n_of(vars, 0);
@@ -238,7 +263,10 @@ pub mod fmi {
                         let start = real(&mut b, None);
                         let stop_def = b.u8() as i32 & 1;
                         let stop = real(&mut b, None);
-                        s = check("setup", abi::setup_experiment::<M>(c, tol_def, tol, start, stop_def, stop));
+                        s = check(
+                            "setup",
+                            abi::setup_experiment::<M>(c, tol_def, tol, start, stop_def, stop),
+                        );
                     }
                     1 => s = check("enter", abi::enter_initialization_mode::<M>(c)),
                     2 => s = check("exit", abi::exit_initialization_mode::<M>(c)),
@@ -253,7 +281,10 @@ pub mod fmi {
                         let (vr, spec) = vrs(&mut b, vars, 0);
                         if op == 5 {
                             let mut out = vec![0.0f64; vr.len()];
-                            s = check("getReal", abi::get_real::<M>(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()));
+                            s = check(
+                                "getReal",
+                                abi::get_real::<M>(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()),
+                            );
                             if s == FMI2_OK && !errored {
                                 for (v, x) in vr.iter().zip(&out) {
                                     assert!(x.is_finite(), "fmi2GetReal OK but real vr {v} = {x}");
@@ -262,12 +293,19 @@ pub mod fmi {
                         } else {
                             let vals: Vec<f64> = spec.iter().map(|sp| real(&mut b, *sp)).collect();
                             let null = b.u8() == 7 && !vr.is_empty();
-                            s = check("setReal", abi::set_real::<M>(
-                                c,
-                                vr.as_ptr(),
-                                vr.len(),
-                                if null { std::ptr::null() } else { vals.as_ptr() },
-                            ));
+                            s = check(
+                                "setReal",
+                                abi::set_real::<M>(
+                                    c,
+                                    vr.as_ptr(),
+                                    vr.len(),
+                                    if null {
+                                        std::ptr::null()
+                                    } else {
+                                        vals.as_ptr()
+                                    },
+                                ),
+                            );
                             if s == FMI2_OK {
                                 for x in &vals {
                                     assert!(x.is_finite(), "fmi2SetReal accepted {x}");
@@ -279,26 +317,50 @@ pub mod fmi {
                         let (vr, spec) = vrs(&mut b, vars, 1);
                         if op == 7 {
                             let mut out = vec![0i32; vr.len()];
-                            s = check("getInteger", abi::get_integer::<M>(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()));
+                            s = check(
+                                "getInteger",
+                                abi::get_integer::<M>(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()),
+                            );
                         } else {
-                            let vals: Vec<i32> = spec.iter().map(|sp| integer(&mut b, *sp)).collect();
-                            s = check("setInteger", abi::set_integer::<M>(c, vr.as_ptr(), vr.len(), vals.as_ptr()));
+                            let vals: Vec<i32> =
+                                spec.iter().map(|sp| integer(&mut b, *sp)).collect();
+                            s = check(
+                                "setInteger",
+                                abi::set_integer::<M>(c, vr.as_ptr(), vr.len(), vals.as_ptr()),
+                            );
                         }
                     }
                     9 | 10 => {
                         let (vr, _) = vrs(&mut b, vars, 2);
                         if op == 9 {
                             let mut out = vec![0i32; vr.len()];
-                            s = check("getBoolean", abi::get_boolean::<M>(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()));
+                            s = check(
+                                "getBoolean",
+                                abi::get_boolean::<M>(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()),
+                            );
                         } else {
-                            let vals: Vec<i32> = vr.iter().map(|_| match b.u8() % 4 { 0 => 0, 1 => 1, 2 => -1, _ => 77 }).collect();
-                            s = check("setBoolean", abi::set_boolean::<M>(c, vr.as_ptr(), vr.len(), vals.as_ptr()));
+                            let vals: Vec<i32> = vr
+                                .iter()
+                                .map(|_| match b.u8() % 4 {
+                                    0 => 0,
+                                    1 => 1,
+                                    2 => -1,
+                                    _ => 77,
+                                })
+                                .collect();
+                            s = check(
+                                "setBoolean",
+                                abi::set_boolean::<M>(c, vr.as_ptr(), vr.len(), vals.as_ptr()),
+                            );
                         }
                     }
                     11 => {
                         let (vr, _) = vrs(&mut b, vars, 3);
                         let mut out = vec![std::ptr::null::<c_char>(); vr.len()];
-                        s = check("getString", abi::get_string::<M>(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()));
+                        s = check(
+                            "getString",
+                            abi::get_string::<M>(c, vr.as_ptr(), vr.len(), out.as_mut_ptr()),
+                        );
                         if s == FMI2_OK {
                             for p in &out {
                                 assert!(!p.is_null(), "fmi2GetString OK with a NULL string");
@@ -317,12 +379,19 @@ pub mod fmi {
                                 ptrs.push(keep[k as usize - 1].as_ptr());
                             } else {
                                 let n = (b.u8() % 12) as usize;
-                                let raw: Vec<u8> = b.take(n).iter().map(|&x| if x == 0 { b'x' } else { x }).collect();
+                                let raw: Vec<u8> = b
+                                    .take(n)
+                                    .iter()
+                                    .map(|&x| if x == 0 { b'x' } else { x })
+                                    .collect();
                                 owned.push(CString::new(raw).unwrap());
                                 ptrs.push(owned.last().unwrap().as_ptr());
                             }
                         }
-                        s = check("setString", abi::set_string::<M>(c, vr.as_ptr(), vr.len(), ptrs.as_ptr()));
+                        s = check(
+                            "setString",
+                            abi::set_string::<M>(c, vr.as_ptr(), vr.len(), ptrs.as_ptr()),
+                        );
                     }
                     13 => {
                         let t = real(&mut b, None);
@@ -331,7 +400,10 @@ pub mod fmi {
                     }
                     14 | 15 | 16 => {
                         let mut t = 0.0;
-                        let st = check("getRealStatus", abi::get_real_status::<M>(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t));
+                        let st = check(
+                            "getRealStatus",
+                            abi::get_real_status::<M>(c, FMI2_LAST_SUCCESSFUL_TIME, &mut t),
+                        );
                         let h = match b.u8() % 6 {
                             0 => 1e-3,
                             1 => 0.01,
@@ -349,11 +421,25 @@ pub mod fmi {
                         if s <= FMI2_WARNING && !errored {
                             // After a good step every Real must be finite.
                             let mut out = vec![0.0f64; reals.len()];
-                            let g = check("getReal", abi::get_real::<M>(c, reals.as_ptr(), reals.len(), out.as_mut_ptr()));
+                            let g = check(
+                                "getReal",
+                                abi::get_real::<M>(
+                                    c,
+                                    reals.as_ptr(),
+                                    reals.len(),
+                                    out.as_mut_ptr(),
+                                ),
+                            );
                             if g == FMI2_OK {
                                 for (v, x) in reals.iter().zip(&out) {
-                                    let name = vars.iter().find(|s| s.ty == VarType::Real && s.vr == *v).map_or("?", |s| s.name);
-                                    assert!(x.is_finite(), "after an OK fmi2DoStep, {name} (vr {v}) = {x}");
+                                    let name = vars
+                                        .iter()
+                                        .find(|s| s.ty == VarType::Real && s.vr == *v)
+                                        .map_or("?", |s| s.name);
+                                    assert!(
+                                        x.is_finite(),
+                                        "after an OK fmi2DoStep, {name} (vr {v}) = {x}"
+                                    );
                                 }
                             }
                         }
@@ -361,13 +447,23 @@ pub mod fmi {
                     17 => {
                         let mut st: Fmi2FmuState = std::ptr::null_mut();
                         let null = b.u8() == 3;
-                        s = check("getFMUstate", abi::get_fmu_state::<M>(c, if null { std::ptr::null_mut() } else { &mut st }));
+                        s = check(
+                            "getFMUstate",
+                            abi::get_fmu_state::<M>(
+                                c,
+                                if null { std::ptr::null_mut() } else { &mut st },
+                            ),
+                        );
                         if s == FMI2_OK && !st.is_null() {
                             states.push(st);
                         }
                     }
                     18 => {
-                        let st = if states.is_empty() || b.u8() == 0 { std::ptr::null_mut() } else { states[b.u8() as usize % states.len()] };
+                        let st = if states.is_empty() || b.u8() == 0 {
+                            std::ptr::null_mut()
+                        } else {
+                            states[b.u8() as usize % states.len()]
+                        };
                         s = check("setFMUstate", abi::set_fmu_state::<M>(c, st));
                     }
                     19 => {
@@ -387,10 +483,16 @@ pub mod fmi {
                         // serialize a state, corrupt it, deserialize
                         if let Some(&st) = states.first() {
                             let mut size = 0usize;
-                            s = check("serializedSize", abi::serialized_fmu_state_size::<M>(c, st, &mut size));
+                            s = check(
+                                "serializedSize",
+                                abi::serialized_fmu_state_size::<M>(c, st, &mut size),
+                            );
                             if s == FMI2_OK && size < (1 << 24) {
                                 let mut buf = vec![0 as c_char; size];
-                                let s2 = check("serialize", abi::serialize_fmu_state::<M>(c, st, buf.as_mut_ptr(), size));
+                                let s2 = check(
+                                    "serialize",
+                                    abi::serialize_fmu_state::<M>(c, st, buf.as_mut_ptr(), size),
+                                );
                                 if s2 == FMI2_OK {
                                     for _ in 0..(b.u8() % 4) {
                                         if !buf.is_empty() {
@@ -398,18 +500,39 @@ pub mod fmi {
                                             buf[i] = b.u8() as c_char;
                                         }
                                     }
-                                    let cut = if b.u8() % 4 == 0 { b.u32() as usize % (size + 1) } else { size };
+                                    let cut = if b.u8() % 4 == 0 {
+                                        b.u32() as usize % (size + 1)
+                                    } else {
+                                        size
+                                    };
                                     let mut out: Fmi2FmuState = std::ptr::null_mut();
-                                    let s3 = check("deserialize", abi::deserialize_fmu_state::<M>(c, buf.as_ptr(), cut, &mut out));
+                                    let s3 = check(
+                                        "deserialize",
+                                        abi::deserialize_fmu_state::<M>(
+                                            c,
+                                            buf.as_ptr(),
+                                            cut,
+                                            &mut out,
+                                        ),
+                                    );
                                     if s3 == FMI2_OK && !out.is_null() {
                                         states.push(out);
                                     }
                                 }
                             }
                         } else {
-                            let junk: Vec<c_char> = b.take(32).iter().map(|&x| x as c_char).collect();
+                            let junk: Vec<c_char> =
+                                b.take(32).iter().map(|&x| x as c_char).collect();
                             let mut out: Fmi2FmuState = std::ptr::null_mut();
-                            s = check("deserialize", abi::deserialize_fmu_state::<M>(c, junk.as_ptr(), junk.len(), &mut out));
+                            s = check(
+                                "deserialize",
+                                abi::deserialize_fmu_state::<M>(
+                                    c,
+                                    junk.as_ptr(),
+                                    junk.len(),
+                                    &mut out,
+                                ),
+                            );
                             if s == FMI2_OK && !out.is_null() {
                                 states.push(out);
                             }
@@ -425,9 +548,18 @@ pub mod fmi {
                         s = match b.u8() % 5 {
                             0 => check("getStatus", abi::get_status::<M>(c, kind, &mut st)),
                             1 => check("getRealStatus", abi::get_real_status::<M>(c, kind, &mut r)),
-                            2 => check("getIntegerStatus", abi::get_integer_status::<M>(c, kind, &mut i)),
-                            3 => check("getBooleanStatus", abi::get_boolean_status::<M>(c, kind, &mut bo)),
-                            _ => check("getStringStatus", abi::get_string_status::<M>(c, kind, &mut sp)),
+                            2 => check(
+                                "getIntegerStatus",
+                                abi::get_integer_status::<M>(c, kind, &mut i),
+                            ),
+                            3 => check(
+                                "getBooleanStatus",
+                                abi::get_boolean_status::<M>(c, kind, &mut bo),
+                            ),
+                            _ => check(
+                                "getStringStatus",
+                                abi::get_string_status::<M>(c, kind, &mut sp),
+                            ),
                         };
                     }
                     22 => {
@@ -435,16 +567,27 @@ pub mod fmi {
                         let cats: Vec<*const c_char> = (0..n)
                             .map(|_| {
                                 let k = b.u8() as usize;
-                                if k == 0 { std::ptr::null() } else { keep[k % keep.len()].as_ptr() }
+                                if k == 0 {
+                                    std::ptr::null()
+                                } else {
+                                    keep[k % keep.len()].as_ptr()
+                                }
                             })
                             .collect();
                         let null = b.u8() == 1 && n > 0;
-                        s = check("setDebugLogging", abi::set_debug_logging::<M>(
-                            c,
-                            b.u8() as i32 & 1,
-                            n,
-                            if null { std::ptr::null() } else { cats.as_ptr() },
-                        ));
+                        s = check(
+                            "setDebugLogging",
+                            abi::set_debug_logging::<M>(
+                                c,
+                                b.u8() as i32 & 1,
+                                n,
+                                if null {
+                                    std::ptr::null()
+                                } else {
+                                    cats.as_ptr()
+                                },
+                            ),
+                        );
                     }
                     23 => {
                         s = match b.u8() % 4 {
@@ -458,7 +601,10 @@ pub mod fmi {
                         // A NULL instance and a foreign pointer must be refused, not crash.
                         let mut dummy = [0u64; 8];
                         let foreign = dummy.as_mut_ptr() as *mut c_void;
-                        s = check("nullDoStep", abi::do_step::<M>(std::ptr::null_mut(), 0.0, 0.1, 0));
+                        s = check(
+                            "nullDoStep",
+                            abi::do_step::<M>(std::ptr::null_mut(), 0.0, 0.1, 0),
+                        );
                         assert_eq!(s, FMI2_ERROR);
                         let s2 = check("foreignReset", abi::reset::<M>(foreign));
                         assert_eq!(s2, FMI2_ERROR);

@@ -23,6 +23,8 @@ pub const TARGETS: &[&str] = &[
     "fmi_gain",
     "fmi_gear",
     "fmi_actuators",
+    "fmi_airframe",
+    "fmi_fcs",
 ];
 
 /// Result of one target's run.
@@ -52,7 +54,11 @@ fn seeds(target: &str) -> Vec<(String, Vec<u8>)> {
     let mut add_files = |paths: Vec<PathBuf>| {
         for p in paths {
             if let Some(b) = read(&p) {
-                let name = p.file_name().unwrap_or_default().to_string_lossy().into_owned();
+                let name = p
+                    .file_name()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned();
                 out.push((format!("seed-{name}"), b));
             }
         }
@@ -79,9 +85,20 @@ fn seeds(target: &str) -> Vec<(String, Vec<u8>)> {
         }
         "model_description" => {
             for fmu in files_in(&target_dir().join("fmu"), "fmu") {
-                let o = Command::new("unzip").arg("-p").arg(&fmu).arg("modelDescription.xml").output();
-                if let Some(o) = o.ok().filter(|o| o.status.success() && !o.stdout.is_empty()) {
-                    let name = fmu.file_stem().unwrap_or_default().to_string_lossy().into_owned();
+                let o = Command::new("unzip")
+                    .arg("-p")
+                    .arg(&fmu)
+                    .arg("modelDescription.xml")
+                    .output();
+                if let Some(o) = o
+                    .ok()
+                    .filter(|o| o.status.success() && !o.stdout.is_empty())
+                {
+                    let name = fmu
+                        .file_stem()
+                        .unwrap_or_default()
+                        .to_string_lossy()
+                        .into_owned();
                     out.push((format!("seed-{name}.xml"), o.stdout));
                 }
             }
@@ -100,16 +117,20 @@ fn seeds(target: &str) -> Vec<(String, Vec<u8>)> {
 }
 
 fn last_number(text: &str, key: &str) -> Option<u64> {
-    text.lines()
-        .rev()
-        .find_map(|l| l.split_once(key).and_then(|(_, r)| r.trim().split_whitespace().next()?.parse().ok()))
+    text.lines().rev().find_map(|l| {
+        l.split_once(key)
+            .and_then(|(_, r)| r.split_whitespace().next()?.parse().ok())
+    })
 }
 
 fn run_target(target: &'static str, seconds: u64) -> Result<Outcome, String> {
     let fuzz = root().join("fuzz");
     let corpus = fuzz.join("corpus").join(target);
     std::fs::create_dir_all(&corpus).map_err(|e| format!("{}: {e}", corpus.display()))?;
-    if std::fs::read_dir(&corpus).map(|mut d| d.next().is_none()).unwrap_or(true) {
+    if std::fs::read_dir(&corpus)
+        .map(|mut d| d.next().is_none())
+        .unwrap_or(true)
+    {
         for (name, bytes) in seeds(target) {
             std::fs::write(corpus.join(name), bytes).map_err(|e| e.to_string())?;
         }
@@ -120,34 +141,63 @@ fn run_target(target: &'static str, seconds: u64) -> Result<Outcome, String> {
         .env_remove("CARGO_TARGET_DIR")
         .args(["+nightly", "fuzz", "run", target])
         .arg(&corpus)
-        .args(["--", &format!("-max_total_time={seconds}"), "-print_final_stats=1", "-rss_limit_mb=4096", "-timeout=20"])
+        .args([
+            "--",
+            &format!("-max_total_time={seconds}"),
+            "-print_final_stats=1",
+            "-rss_limit_mb=4096",
+            "-timeout=20",
+        ])
         .output()
-        .map_err(|e| format!("cargo +nightly fuzz: {e} (install with `cargo install cargo-fuzz`)"))?;
-    let text = String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
+        .map_err(|e| {
+            format!("cargo +nightly fuzz: {e} (install with `cargo install cargo-fuzz`)")
+        })?;
+    let text =
+        String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
     let executions = last_number(&text, "stat::number_of_executed_units:")
         .or_else(|| last_number(&text, "Done "))
         .unwrap_or(0);
     let crash = if out.status.success() {
         None
     } else {
-        let artifact = text
-            .lines()
-            .find_map(|l| l.split_once("Test unit written to ").map(|(_, p)| p.trim().to_owned()));
+        let artifact = text.lines().find_map(|l| {
+            l.split_once("Test unit written to ")
+                .map(|(_, p)| p.trim().to_owned())
+        });
         let why = text
             .lines()
-            .find(|l| l.contains("panicked at") || l.contains("ERROR: AddressSanitizer") || l.contains("ERROR: libFuzzer") || l.contains("ERROR: LeakSanitizer") || l.contains("ALARM: working on the last Unit") || l.contains("out-of-memory"))
+            .find(|l| {
+                l.contains("panicked at")
+                    || l.contains("ERROR: AddressSanitizer")
+                    || l.contains("ERROR: libFuzzer")
+                    || l.contains("ERROR: LeakSanitizer")
+                    || l.contains("ALARM: working on the last Unit")
+                    || l.contains("out-of-memory")
+            })
             .unwrap_or("")
             .trim()
             .to_owned();
         if artifact.is_none() && why.is_empty() {
             let tail: Vec<&str> = text.lines().rev().take(30).collect();
             let tail: Vec<&str> = tail.into_iter().rev().collect();
-            return Err(format!("fuzz target {target} failed to run:\n{}", tail.join("\n")));
+            return Err(format!(
+                "fuzz target {target} failed to run:\n{}",
+                tail.join("\n")
+            ));
         }
-        Some(format!("{why} [{}]", artifact.unwrap_or_else(|| "no artifact".into())))
+        Some(format!(
+            "{why} [{}]",
+            artifact.unwrap_or_else(|| "no artifact".into())
+        ))
     };
     let corpus_n = std::fs::read_dir(&corpus).map(|d| d.count()).unwrap_or(0);
-    Ok(Outcome { target, seconds, executions, corpus: corpus_n, crash })
+    Ok(Outcome {
+        target,
+        seconds,
+        executions,
+        corpus: corpus_n,
+        crash,
+    })
 }
 
 /// `cargo xtask fuzz [seconds-per-target] [target...]`.
@@ -160,7 +210,10 @@ pub fn run(args: &[String]) -> Result<(), String> {
         } else if let Some(t) = TARGETS.iter().find(|t| **t == a.as_str()) {
             chosen.push(t);
         } else {
-            return Err(format!("unknown fuzz target `{a}` (targets: {})", TARGETS.join(", ")));
+            return Err(format!(
+                "unknown fuzz target `{a}` (targets: {})",
+                TARGETS.join(", ")
+            ));
         }
     }
     if chosen.is_empty() {
@@ -178,7 +231,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
         );
         results.push(o);
     }
-    println!("\n| target | seconds | executions | exec/s | corpus | result |\n|---|---:|---:|---:|---:|---|");
+    println!(
+        "\n| target | seconds | executions | exec/s | corpus | result |\n|---|---:|---:|---:|---:|---|"
+    );
     let mut total = 0;
     for o in &results {
         total += o.executions;
@@ -193,7 +248,11 @@ pub fn run(args: &[String]) -> Result<(), String> {
         );
     }
     println!("total executions: {total}");
-    let crashed: Vec<&str> = results.iter().filter(|o| o.crash.is_some()).map(|o| o.target).collect();
+    let crashed: Vec<&str> = results
+        .iter()
+        .filter(|o| o.crash.is_some())
+        .map(|o| o.target)
+        .collect();
     if crashed.is_empty() {
         Ok(())
     } else {

@@ -225,7 +225,63 @@ pub fn plot(
     series: &TimeSeries,
     out: &Path,
 ) -> Result<Vec<PathBuf>, String> {
-    register_font();
+    let (mut figures, notes) = figures_of(name, scenario, series);
+    for n in &notes {
+        eprintln!("plot {name}: {n}");
+    }
+    for f in &mut figures {
+        f.notes.extend(notes.iter().cloned());
+    }
+    write_figures(&figures, &out.join("figures"))
+}
+
+/// Several runs of one scenario (the rows of a sweep) overlaid in the scenario's figures,
+/// one colour per run, into `<out>/figures/<name>-overlay*.{svg,png}`.
+pub fn plot_overlay(
+    name: &str,
+    scenario: Option<&Scenario>,
+    runs: &[(String, TimeSeries)],
+    out: &Path,
+) -> Result<Vec<PathBuf>, String> {
+    let mut merged: Vec<Figure> = Vec::new();
+    let mut notes = Vec::new();
+    for (k, (label, series)) in runs.iter().enumerate() {
+        let (figs, n) = figures_of(name, scenario, series);
+        notes.extend(n.into_iter().map(|n| format!("{label}: {n}")));
+        for (i, f) in figs.into_iter().enumerate() {
+            if merged.len() <= i {
+                let mut empty = f.clone();
+                empty.name = format!("{}-overlay", f.name);
+                empty.title = format!("{} ({} runs)", f.title, runs.len());
+                empty.panels.iter_mut().for_each(|p| p.curves.clear());
+                merged.push(empty);
+            }
+            for (j, p) in f.panels.into_iter().enumerate() {
+                if let Some(target) = merged[i].panels.get_mut(j) {
+                    target.no_legend = false;
+                    target.curves.extend(p.curves.into_iter().map(|mut c| {
+                        c.label = format!("{label}: {}", c.label);
+                        c.color = Some(k);
+                        c
+                    }));
+                }
+            }
+        }
+    }
+    notes.sort();
+    notes.dedup();
+    for f in &mut merged {
+        f.notes.extend(notes.iter().cloned());
+    }
+    write_figures(&merged, &out.join("figures"))
+}
+
+/// The figures of one run and the notes on what could not be drawn.
+fn figures_of(
+    name: &str,
+    scenario: Option<&Scenario>,
+    series: &TimeSeries,
+) -> (Vec<Figure>, Vec<String>) {
     let mut data = Data {
         scenario,
         series,
@@ -251,16 +307,15 @@ pub fn plot(
         }
         figures = generic(&mut data, name);
     }
-    for n in &data.notes {
-        eprintln!("plot {name}: {n}");
-    }
-    for f in &mut figures {
-        f.notes.extend(data.notes.iter().cloned());
-    }
-    let dir = out.join("figures");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    (figures, data.notes)
+}
+
+/// Writes each figure as SVG and PNG into `dir`.
+fn write_figures(figures: &[Figure], dir: &Path) -> Result<Vec<PathBuf>, String> {
+    register_font();
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut files = Vec::new();
-    for f in &figures {
+    for f in figures {
         let rows = f.panels.len().div_ceil(f.cols).max(1);
         let size = (
             (f.cols as u32 * 520).max(640),
@@ -1041,12 +1096,44 @@ fn draw_panel<DB: DrawingBackend>(
     }
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(legend_corner(&p.curves, (x0, x1), (y0, y1)))
         .background_style(WHITE.mix(0.8))
         .border_style(RGBColor(200, 200, 200))
         .label_font((FONT, 11))
         .draw()?;
     Ok(())
+}
+
+/// The corner of the panel with the fewest data points (where the legend hides least).
+fn legend_corner(
+    curves: &[Curve],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> SeriesLabelPosition {
+    let mut count = [0usize; 4];
+    for c in curves {
+        for (x, y) in c.x.iter().zip(&c.y) {
+            let (u, v) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+            let right = u > 0.55;
+            let left = u < 0.45;
+            let top = v > 0.6;
+            let bottom = v < 0.4;
+            for (i, hit) in [top && right, top && left, bottom && right, bottom && left]
+                .into_iter()
+                .enumerate()
+            {
+                count[i] += usize::from(hit);
+            }
+        }
+    }
+    let corners = [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ];
+    let best = (0..4).min_by_key(|&i| count[i]).unwrap_or(0);
+    corners[best].clone()
 }
 
 /// A compact tick label for a value on an axis spanning `span`: as many decimals as the

@@ -1,4 +1,4 @@
-//! `cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package]`.
+//! `cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package] [--plot]`.
 //!
 //! Each row of the design-of-experiments CSV sets parameters of the scenario: the header names
 //! `instance.variable` columns (`airframe.init.mass`, `gear.runway.condition`, `act.ff.case`),
@@ -19,6 +19,12 @@
 //! `error`. A failed run is reported in its row (`status = error`, the message in `error`) and
 //! the other rows go on. Everything but `wall_time` and `rtf` is identical whatever the number
 //! of threads: runs are independent and bit-reproducible, and rows are written in row order.
+//!
+//! `--plot` draws the scenario's figures (see `plot.rs`) with the successful rows overlaid, one
+//! colour per row, into `<out>/sweep/<scenario>/figures/<scenario>-overlay*.{svg,png}`.
+//!
+//! Not done yet: branching the rows from one shared FMU-state snapshot (`fmi2GetFMUstate` after
+//! a common prefix, then `fmi2SetFMUstate` per row); every row runs from t = start.
 
 use crate::package::{root, target_dir};
 use master::scenario::{Located, ParamValue};
@@ -70,14 +76,14 @@ pub struct RowResult {
 
 /// The command.
 pub fn sweep_cli(args: &[String]) -> Result<(), String> {
-    let usage =
-        "usage: cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package]";
+    let usage = "usage: cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package] [--plot]";
     let (Some(name), Some(doe_path)) = (args.first(), args.get(1)) else {
         return Err(usage.into());
     };
     let mut threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut out = root().join("out");
     let mut package = true;
+    let mut plot = false;
     let mut i = 2;
     while i < args.len() {
         match args[i].as_str() {
@@ -94,6 +100,7 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
                 i += 1;
             }
             "--no-package" => package = false,
+            "--plot" => plot = true,
             other => return Err(format!("unknown option `{other}`\n{usage}")),
         }
         i += 1;
@@ -112,6 +119,7 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
         .file_stem()
         .map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
     let table = dir.join(format!("{stem}.csv"));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     std::fs::write(&table, table_csv(&doe, &results))
         .map_err(|e| format!("{}: {e}", table.display()))?;
     let failed = results.iter().filter(|r| r.error.is_some()).count();
@@ -127,12 +135,54 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
         }
     );
     println!("table: {}", table.display());
+    if plot {
+        for f in plot_rows(&scenario, &doe, &results, &dir)? {
+            println!("figure: {}", f.display());
+        }
+    }
     for (r, (line, _)) in results.iter().zip(&doe.rows) {
         if let Some(e) = &r.error {
             eprintln!("row at line {line}: {}", e.lines().next().unwrap_or(""));
         }
     }
     Ok(())
+}
+
+/// The most runs overlaid in one `--plot` figure.
+const MAX_OVERLAY: usize = 12;
+
+/// `--plot`: the scenario's figures with the first [`MAX_OVERLAY`] successful rows overlaid,
+/// each labelled with the parameters it set.
+fn plot_rows(
+    scenario: &Scenario,
+    doe: &Doe,
+    results: &[RowResult],
+    dir: &Path,
+) -> Result<Vec<PathBuf>, String> {
+    let mut runs = Vec::new();
+    for (i, (r, (_, cells))) in results.iter().zip(&doe.rows).enumerate() {
+        if r.error.is_some() || runs.len() == MAX_OVERLAY {
+            continue;
+        }
+        let csv = dir
+            .join("rows")
+            .join(i.to_string())
+            .join(format!("{}.csv", scenario.name));
+        let set: Vec<String> = doe
+            .columns
+            .iter()
+            .zip(cells)
+            .filter(|(_, v)| !v.is_empty())
+            .map(|(c, v)| format!("{c}={v}"))
+            .collect();
+        let label = if set.is_empty() || set.join(" ").len() > 48 {
+            format!("row {i}")
+        } else {
+            set.join(" ")
+        };
+        runs.push((label, crate::plot::read_csv(&csv)?));
+    }
+    crate::plot::plot_overlay(&scenario.name, Some(scenario), &runs, dir)
 }
 
 /// Reads the DOE CSV (header row; `#` comment lines and blank lines skipped; RFC-4180 quotes).
@@ -347,6 +397,19 @@ pub fn sweep(
         .join("master-work")
         .join(format!("sweep-{}", scenario.name));
     let threads = threads.clamp(1, n.max(1));
+    // Every row runs the same binaries: a private copy of each FMU, taken once, so a
+    // `cargo xtask package` rewriting target/fmu during the sweep cannot change or break rows.
+    let mut scenario = scenario.clone();
+    let copies = work_root.join("fmus");
+    std::fs::create_dir_all(&copies).map_err(|e| format!("{}: {e}", copies.display()))?;
+    for spec in &mut scenario.fmus {
+        let from = spec.resolved_path().map_err(|e| e.to_string())?;
+        let to = copies.join(format!("{}.fmu", spec.name));
+        std::fs::copy(&from, &to)
+            .map_err(|e| format!("{} → {}: {e}", from.display(), to.display()))?;
+        spec.candidates = vec![to];
+    }
+    let scenario = &scenario;
     std::thread::scope(|s| {
         for k in 0..threads {
             let (next, slots, targets) = (&next, &slots, &targets);

@@ -146,7 +146,24 @@ impl Table {
     }
 
     /// Find the lower bracket index on axis `a` and the interpolation fraction.
+    #[inline]
     fn locate(&mut self, a: usize, x: f64) -> (usize, f64) {
+        let axis = self.axes[a].as_slice();
+        // Hit path: `x` is still inside the cached bracket (the usual case from one
+        // step to the next). Exactly what the search below returns for such an `x`;
+        // NaN and the edges fail the test and take the full path.
+        let i = self.bracket[a];
+        if let (Some(&lo), Some(&hi)) = (axis.get(i), axis.get(i + 1)) {
+            if lo <= x && x < hi {
+                return (i, (x - lo) / (hi - lo));
+            }
+        }
+        self.locate_search(a, x)
+    }
+
+    /// [`Table::locate`] when the cached bracket misses.
+    #[inline(never)]
+    fn locate_search(&mut self, a: usize, x: f64) -> (usize, f64) {
         let axis = &self.axes[a];
         let n = axis.len();
         if n == 1 {
@@ -201,6 +218,7 @@ impl Table {
     ///
     /// # Panics
     /// If `x` has fewer entries than the table has axes.
+    #[inline]
     pub fn eval(&mut self, x: &[f64]) -> f64 {
         let d = self.axes.len();
         assert!(
@@ -208,9 +226,68 @@ impl Table {
             "table with {d} axes evaluated at {} inputs",
             x.len()
         );
-        if d == 0 {
-            return self.values[0];
+        match d {
+            0 => self.values[0],
+            1 => self.eval_1d(x[0]),
+            2 => self.eval_2d(x[0], x[1]),
+            _ => self.eval_nd(x),
         }
+    }
+
+    /// Offset of the upper neighbour on axis `a` (0 on a single-breakpoint axis).
+    #[inline]
+    fn step(&self, a: usize) -> usize {
+        if self.axes[a].len() > 1 {
+            self.strides[a]
+        } else {
+            0
+        }
+    }
+
+    /// [`Table::eval_nd`] for one axis: the same corner weights, order and sums.
+    #[inline]
+    fn eval_1d(&mut self, x0: f64) -> f64 {
+        let (i, f) = self.locate(0, x0);
+        let s0 = self.step(0);
+        let v = self.values.as_slice();
+        let mut sum = 0.0;
+        let w = 1.0 - f;
+        if w != 0.0 {
+            sum += w * v[i];
+        }
+        if f != 0.0 {
+            sum += f * v[i + s0];
+        }
+        sum
+    }
+
+    /// [`Table::eval_nd`] for two axes: the same corner weights, order and sums.
+    #[inline]
+    fn eval_2d(&mut self, x0: f64, x1: f64) -> f64 {
+        let (i0, f0) = self.locate(0, x0);
+        let (i1, f1) = self.locate(1, x1);
+        let base = i0 * self.strides[0] + i1 * self.strides[1];
+        let (s0, s1) = (self.step(0), self.step(1));
+        let v = self.values.as_slice();
+        let (g0, g1) = (1.0 - f0, 1.0 - f1);
+        let corners = [
+            (g0 * g1, base),
+            (f0 * g1, base + s0),
+            (g0 * f1, base + s1),
+            (f0 * f1, base + s0 + s1),
+        ];
+        let mut sum = 0.0;
+        for (w, idx) in corners {
+            if w != 0.0 {
+                sum += w * v[idx];
+            }
+        }
+        sum
+    }
+
+    /// General multilinear interpolation over `d` ≥ 1 axes.
+    fn eval_nd(&mut self, x: &[f64]) -> f64 {
+        let d = self.axes.len();
         let mut base = 0usize;
         let mut frac = [0.0f64; MAX_DIMS];
         let mut step = [0usize; MAX_DIMS];

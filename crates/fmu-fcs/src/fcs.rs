@@ -73,6 +73,12 @@ pub struct Sensors {
     pub ils_valid: bool,
     /// `gear.wow` weight on wheels.
     pub wow: bool,
+    /// `trim.elevator`: elevator of the airframe's initial trim (rad), added to every
+    /// elevator command (0 when the airframe starts on the ground or takes relative inputs).
+    pub trim_elevator: f64,
+    /// `trim.throttle`: throttle of the airframe's initial trim (0..1), the initial
+    /// autothrust throttle when the FCS starts in flight.
+    pub trim_throttle: f64,
 }
 
 /// Commands (docs/interfaces.md: FlightControl → Actuators, Airframe, LandingGear).
@@ -169,8 +175,15 @@ pub enum FcsMode {
     Mission = 1,
     /// Reject the take-off when the ground speed passes the decision speed.
     RejectedTakeoff = 2,
+    /// Cruise test manoeuvre: hold the initial altitude, speed and course (state CR), and
+    /// change the course by `turn_angle` at `turn_time` (use cases cruise-turn, force-fight).
+    CourseChange = 3,
 }
-impl_snapshot_enum!(FcsMode { FcsMode::Mission, FcsMode::RejectedTakeoff });
+impl_snapshot_enum!(FcsMode {
+    FcsMode::Mission,
+    FcsMode::RejectedTakeoff,
+    FcsMode::CourseChange
+});
 
 /// Parameters of the FCS (SI units).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -193,6 +206,10 @@ pub struct FcsParams {
     pub flap_takeoff: f64,
     /// Landing flap (rad).
     pub flap_landing: f64,
+    /// Mode CourseChange: time of the course change after the start (s).
+    pub turn_time: f64,
+    /// Mode CourseChange: course change (rad, positive to the right).
+    pub turn_angle: f64,
 }
 
 impl Default for FcsParams {
@@ -208,6 +225,8 @@ impl Default for FcsParams {
             phi_max: 45.0 * DEG,
             flap_takeoff: 10.0 * DEG,
             flap_landing: 35.0 * DEG,
+            turn_time: 50.0,
+            turn_angle: 45.0 * DEG,
         }
     }
 }
@@ -257,6 +276,9 @@ pub struct FcsState {
     pub cmd: Commands,
     /// Last guidance outputs.
     pub guidance: Guidance,
+    /// Mode CourseChange: altitude (m), speed (m/s) and course (rad) held, taken at the
+    /// first tick.
+    pub hold: [f64; 3],
 }
 impl_snapshot!(FcsState {
     time,
@@ -279,7 +301,8 @@ impl_snapshot!(FcsState {
     rto,
     prev_state,
     cmd,
-    guidance
+    guidance,
+    hold
 });
 
 /// The flight control system.
@@ -405,8 +428,30 @@ impl Fcs {
         // Trajectory reference with state feedback.
         st.tracker.clock_only = matches!(st.sm.state, FlightState::UN | FlightState::RU);
         let t_ref = st.tracker.update(&traj, s_ac, s.gs, dt);
-        let rf: Reference = traj.reference(t_ref, s_ac);
+        let mut rf: Reference = traj.reference(t_ref, s_ac);
         let plan_finished = t_ref >= traj.touchdown_time;
+        let first = !st.started;
+        let course_change = self.params.mode == FcsMode::CourseChange;
+        // Cross-track offset the lateral guidance corrects (none in the course-change test).
+        let xtk_guidance = if course_change { 0.0 } else { xtk };
+        if course_change {
+            if first {
+                st.hold = [s.h, s.tas, s.track];
+            }
+            let turn = if st.time >= self.params.turn_time {
+                self.params.turn_angle
+            } else {
+                0.0
+            };
+            rf.alt = st.hold[0];
+            rf.h = st.hold[0] - rw.elevation;
+            rf.h_dot = 0.0;
+            rf.gamma = 0.0;
+            rf.v = st.hold[1];
+            rf.v_dot = 0.0;
+            rf.chi = wrap_pi(st.hold[2] + turn);
+            rf.beta = 0.0;
+        }
 
         // Flight-phase state machine.
         let inputs = StateInputs {
@@ -424,7 +469,13 @@ impl Fcs {
             plan_finished,
             rto: st.rto,
         };
-        let state = st.sm.update(&inputs, dt);
+        let state = if course_change {
+            st.sm.state = FlightState::CR;
+            st.sm.airborne = true;
+            FlightState::CR
+        } else {
+            st.sm.update(&inputs, dt)
+        };
         let entered = state != st.prev_state || !st.started;
         st.started = true;
 
@@ -516,7 +567,12 @@ impl Fcs {
             }
             FlightState::CL | FlightState::CR | FlightState::DE => {
                 if entered {
-                    st.tecs.reset(st.cmd.throttle[0], s.theta);
+                    let thr0 = if first {
+                        s.trim_throttle
+                    } else {
+                        st.cmd.throttle[0]
+                    };
+                    st.tecs.reset(thr0, s.theta);
                 }
                 st.tecs.idle = 0.0;
                 st.tecs.max = if state == FlightState::CL { 1.0 } else { 0.95 };
@@ -550,7 +606,12 @@ impl Fcs {
             }
             FlightState::AP => {
                 if entered {
-                    st.tecs.reset(st.cmd.throttle[0], s.theta);
+                    let thr0 = if first {
+                        s.trim_throttle
+                    } else {
+                        st.cmd.throttle[0]
+                    };
+                    st.tecs.reset(thr0, s.theta);
                     st.approach = Approach { ..st.approach };
                 }
                 // Speed: the plan's speed, decelerating to V_app inside 8 km of the threshold.
@@ -681,19 +742,24 @@ impl Fcs {
                     st.theta_smooth.reset(s.theta);
                 }
                 let th = st.theta_smooth.step(th, dt);
-                cmd.elevator = st.pitch.step(th, s.theta, s.q, k, dt);
+                cmd.elevator = s.trim_elevator + st.pitch.step(th, s.theta, s.q, k, dt);
                 g.theta_cmd = th;
             }
             None => {
                 st.theta_smooth.reset(s.theta);
                 st.pitch.reset(0.0, k);
-                cmd.elevator = 0.0;
+                cmd.elevator = s.trim_elevator;
                 g.theta_cmd = s.theta;
             }
         }
-        // Stabiliser auto-trim offloads the elevator in flight (≤ 0.3 °/s); on ground 0.
+        // Stabiliser auto-trim offloads the elevator loop in flight (≤ 0.3 °/s; the initial
+        // trim elevator stays); on ground 0.
         if trim_active {
-            let rate = clamp(0.2 * cmd.elevator, -0.3 * DEG, 0.3 * DEG);
+            let rate = clamp(
+                0.2 * (cmd.elevator - s.trim_elevator),
+                -0.3 * DEG,
+                0.3 * DEG,
+            );
             cmd.stabilizer = clamp(st.cmd.stabilizer + rate * dt, -13.5 * DEG, 4.0 * DEG);
         } else if state.on_ground() || state == FlightState::TO && !st.sm.airborne {
             cmd.stabilizer = RateLimiter {
@@ -713,7 +779,7 @@ impl Fcs {
         if in_air_lateral {
             if state != FlightState::AP {
                 let l = (v * 20.0).max(1000.0);
-                g.chi_cmd = rf.chi - (xtk / l).atan().clamp(-30.0 * DEG, 30.0 * DEG);
+                g.chi_cmd = rf.chi - (xtk_guidance / l).atan().clamp(-30.0 * DEG, 30.0 * DEG);
             }
             let (mut phi_c, mut p_c) = st.course.step(g.chi_cmd, s.track, v, dt);
             if st.approach.flare || (state == FlightState::TO) {

@@ -101,6 +101,8 @@ fn sensors(v: &Values) -> Sensors {
         gs_dev: r(vr::GS_DEV),
         ils_valid: v.boolean[vr::ILS_VALID as usize],
         wow: v.boolean[vr::WOW as usize],
+        trim_elevator: r(vr::TRIM_ELEVATOR),
+        trim_throttle: r(vr::TRIM_THROTTLE),
     }
 }
 
@@ -155,6 +157,7 @@ impl FlightControl {
         let mode = match v.int[vr::MODE as usize] {
             1 => FcsMode::Mission,
             2 => FcsMode::RejectedTakeoff,
+            3 => FcsMode::CourseChange,
             m => {
                 return Err(FmuError::Error(format!(
                     "parameter `mode`: unknown value {m}"
@@ -168,6 +171,8 @@ impl FlightControl {
             v2: r(vr::V2),
             v_app: r(vr::V_APP),
             phi_max: r(vr::PHI_MAX),
+            turn_time: r(vr::TURN_TIME),
+            turn_angle: r(vr::TURN_ANGLE),
             ..FcsParams::default()
         };
         if p.v2 < p.vr {

@@ -137,6 +137,14 @@ pub mod vr {
     pub const RATE: u32 = 55;
     /// `phi_max`.
     pub const PHI_MAX: u32 = 56;
+    /// `trim.elevator` (input).
+    pub const TRIM_ELEVATOR: u32 = 57;
+    /// `trim.throttle` (input).
+    pub const TRIM_THROTTLE: u32 = 58;
+    /// `turn.time` (parameter).
+    pub const TURN_TIME: u32 = 59;
+    /// `turn.angle` (parameter).
+    pub const TURN_ANGLE: u32 = 60;
 
     // ---- Integer / Enumeration ------------------------------------------------------
     /// `fms.state` (FlightState).
@@ -227,6 +235,11 @@ pub const ENUMERATIONS: &[EnumType] = &[
                 name: "RejectedTakeoff",
                 value: 2,
                 description: "Reject the take-off when the ground speed passes decision_speed",
+            },
+            EnumItem {
+                name: "CourseChange",
+                value: 3,
+                description: "Cruise test: hold altitude, speed and course, change the course by turn.angle at turn.time",
             },
         ],
     },
@@ -565,6 +578,24 @@ pub const VARIABLES: &[VarSpec] = &[
         .input()
         .start_bool(true)
         .describe("Weight on wheels, any gear, debounced"),
+    // Initial trim of the airframe.
+    input(
+        "trim.elevator",
+        vr::TRIM_ELEVATOR,
+        0.0,
+        "rad",
+        "Elevator of the airframe's initial trim, added to the elevator command (connect from the airframe's trim.elevator with absolute inputs)",
+    )
+    .range(-1.0, 1.0)
+    .display("deg"),
+    input(
+        "trim.throttle",
+        vr::TRIM_THROTTLE,
+        0.0,
+        "1",
+        "Throttle of the airframe's initial trim: initial autothrust throttle when the FCS starts in flight",
+    )
+    .range(0.0, 1.0),
     // Parameters.
     VarSpec::string("mission", vr::MISSION)
         .parameter()
@@ -573,7 +604,7 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::enumeration("mode", vr::MODE, "FcsMode")
         .parameter()
         .start_int(1)
-        .describe("Operating mode: Mission or RejectedTakeoff"),
+        .describe("Operating mode: Mission, RejectedTakeoff or CourseChange"),
     VarSpec::real("decision_speed", vr::DECISION_SPEED)
         .parameter()
         .start_real(100.0 * 1852.0 / 3600.0)
@@ -615,6 +646,19 @@ pub const VARIABLES: &[VarSpec] = &[
         .range(10.0, 1000.0)
         .unit("1/s")
         .describe("Rate of the discrete-time FCS (Hz); the gains were checked at 50 Hz"),
+    VarSpec::real("turn.time", vr::TURN_TIME)
+        .parameter()
+        .start_real(50.0)
+        .range(0.0, 1.0e6)
+        .unit("s")
+        .describe("Mode CourseChange: time of the course change after the start"),
+    VarSpec::real("turn.angle", vr::TURN_ANGLE)
+        .parameter()
+        .start_real(45.0 * PI / 180.0)
+        .range(-PI, PI)
+        .unit("rad")
+        .display("deg")
+        .describe("Mode CourseChange: course change, positive to the right"),
     VarSpec::boolean("stop_when_finished", vr::STOP_WHEN_FINISHED)
         .parameter()
         .start_bool(true)

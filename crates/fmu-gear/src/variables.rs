@@ -254,7 +254,7 @@ pub const VARIABLES: &[VarSpec] = &[
         .describe("CG y relative to R"),
     VarSpec::real("mass.cg.z", vr::MASS_CG_Z)
         .input()
-        .start_real(1.616)
+        .start_real(1.648)
         .range(-200.0, 200.0)
         .unit("m")
         .describe("CG z relative to R"),

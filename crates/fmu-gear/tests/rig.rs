@@ -17,9 +17,9 @@ const MASS: f64 = 72_690.0;
 /// Inertias (kg·m²), legacy JSBSim A320 (physics.md §11), Ixz neglected.
 const INERTIA: V3 = [1.28e6, 3.78e6, 4.88e6];
 /// CG in R for the tests [E]: 1.01 m ahead of the main gear (about 25 % MAC, nose share ≈ 8 %), at the
-/// JSBSim A320 CG height (z = +1.016 m, aircraft-data.md §1), both shifted by (-1.185, 0, +0.600) m
-/// like the gear positions in gear.toml (moved into the airframe's R frame), so every arm is unchanged.
-const CG: V3 = [-17.665, 0.0, 1.616];
+/// JSBSim A320 CG height (z = +1.016 m, aircraft-data.md §1), both shifted by (-1.185, 0, +0.632) m
+/// like the main gear in gear.toml (moved into the airframe's R frame; the nose leg moved 0.087 m less).
+const CG: V3 = [-17.665, 0.0, 1.648];
 /// Idle thrust for the parking test: 2 × 1.5 kN (brief), forward along body x at the CG.
 const IDLE: f64 = 3.0e3;
 /// Aerodynamic pitch damping for the drop test, M = −K·(V/69 m/s)·q with
