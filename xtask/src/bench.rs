@@ -2,8 +2,9 @@
 //!
 //! 1. `cargo bench -p tests`: the criterion benchmarks (ABI cost per step, master overhead);
 //! 2. every use-case scenario that exists in `scenarios/` (cruise-turn, force-fight, rto,
-//!    autoland, city-pair), run `N` times (default 3) in this process with `--no-package`
-//!    semantics, real-time factor printed beside the paper's Dymola figures;
+//!    autoland, city-pair; else its `<name>-*.toml` variants, e.g. one per force-fight case),
+//!    run `N` times (default 3) in this process with `--no-package` semantics, its real-time
+//!    factor printed beside the paper's Dymola figure;
 //! 3. the peak resident memory (`VmHWM`) of a child process that runs the mission
 //!    (`xtask run city-pair --no-package --report-memory`).
 //!
@@ -93,12 +94,19 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
         "scenario", "RTF median", "RTF min", "RTF max", "paper Dymola", "sim time [s]"
     );
     let mut table = Map::new();
-    for &(name, paper) in USE_CASES {
+    let cases: Vec<(String, Option<f64>)> = USE_CASES
+        .iter()
+        .flat_map(|&(name, paper)| {
+            let found = variants(name);
+            if found.is_empty() {
+                println!("{name:<14} (no scenarios/{name}.toml yet: skipped)");
+            }
+            found.into_iter().map(move |n| (n, paper))
+        })
+        .collect();
+    for (name, paper) in cases {
+        let name = name.as_str();
         let paper_txt = paper.map_or("—".to_string(), |p| format!("{p:.1}"));
-        if !crate::run::scenario_path(name).exists() {
-            println!("{name:<14} (no scenarios/{name}.toml yet: skipped)");
-            continue;
-        }
         let mut rtf = Vec::new();
         let mut sim = 0.0;
         let mut error = None;
@@ -172,6 +180,28 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
     } else {
         Err(failures.join("\n"))
     }
+}
+
+/// `scenarios/<name>.toml`, or else every `scenarios/<name>-*.toml` (e.g. one file per
+/// force-fight case), sorted.
+fn variants(name: &str) -> Vec<String> {
+    if crate::run::scenario_path(name).exists() {
+        return vec![name.to_string()];
+    }
+    let prefix = format!("{name}-");
+    let mut found: Vec<String> = std::fs::read_dir(root().join("scenarios"))
+        .map(|rd| {
+            rd.flatten()
+                .filter_map(|e| {
+                    let p = e.path();
+                    let stem = p.file_stem()?.to_str()?.to_string();
+                    (p.extension()? == "toml" && stem.starts_with(&prefix)).then_some(stem)
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    found.sort();
+    found
 }
 
 /// Runs `xtask run <scenario> --no-package --report-memory` as a child and reads its VmHWM.

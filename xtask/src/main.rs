@@ -3,7 +3,9 @@
 //! - `package [name]`: build and write `target/fmu/<Name>.fmu` for every FMU crate;
 //! - `test`: everything CI runs (cargo tests, packaging, Python importers);
 //! - `run <scenario>`: run a scenario through the co-simulation master;
-//! - `bench`: criterion benchmarks;
+//! - `bench`: criterion benchmarks, use-case real-time factors, peak memory of the mission;
+//! - `plot <scenario>`: figures of `out/<scenario>.csv` (also `run <scenario> --plot`);
+//! - `sweep <scenario> <doe.csv>`: one run per DOE row, in parallel, one summary table;
 //! - `soak`: Valgrind memcheck, 1,000 runs of 10 s per FMU;
 //! - `docs`: regenerate `docs/variables/<Name>.md` from the variable tables.
 
@@ -22,7 +24,7 @@ mod test;
 use std::process::ExitCode;
 
 fn usage() -> ExitCode {
-    eprintln!("usage: cargo xtask <package [name] | test | run <scenario> | bench>");
+    eprintln!("usage: cargo xtask <package [name] | test | run <scenario> [--plot] | plot <scenario> | sweep <scenario> <doe.csv> | bench>");
     ExitCode::from(2)
 }
 

@@ -73,6 +73,8 @@ struct Figure {
     /// File stem.
     name: String,
     title: String,
+    /// Appended to the title of a single run's figure, left out of an overlay (e.g. the case).
+    run_note: String,
     cols: usize,
     panels: Vec<Panel>,
     /// Curves that could not be drawn, and why.
@@ -200,19 +202,56 @@ pub fn plot_cli(args: &[String]) -> Result<(), String> {
         .as_ref()
         .map(|s| s.name.clone())
         .unwrap_or_else(|| name.clone());
+    let mut files = plot_cases(&stem, scenario.as_ref(), &out)?;
     let csv = out.join(format!("{stem}.csv"));
-    let series = read_csv(&csv)?;
-    let files = plot(&stem, scenario.as_ref(), &series, &out)?;
+    if files.is_empty() || csv.exists() {
+        let series = read_csv(&csv)?;
+        files.extend(plot(&stem, scenario.as_ref(), &series, &out)?);
+    }
     for f in files {
         println!("figure: {}", f.display());
     }
     Ok(())
 }
 
+/// A run made of several cases (`force-fight`: one run per `ff.case`) lists them in its summary,
+/// `{"cases": ["none", "gain", ...]}`, with one `<out>/<name>-<case>.csv` each: those are drawn
+/// overlaid, one colour per case, as `<name>-cases*.{svg,png}`. Nothing is drawn (and no error
+/// raised) for a run without cases.
+fn plot_cases(name: &str, scenario: Option<&Scenario>, out: &Path) -> Result<Vec<PathBuf>, String> {
+    let summary = out.join(format!("{name}.summary.json"));
+    let Some(cases) = std::fs::read_to_string(&summary)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|j| j.get("cases")?.as_array().cloned())
+    else {
+        return Ok(Vec::new());
+    };
+    let mut runs = Vec::new();
+    for case in cases.iter().filter_map(|c| c.as_str()) {
+        let csv = out.join(format!("{name}-{case}.csv"));
+        match read_csv(&csv) {
+            Ok(s) => runs.push((case.to_string(), s)),
+            Err(e) => eprintln!("plot {name}: case {case} skipped: {e}"),
+        }
+    }
+    if runs.is_empty() {
+        return Ok(Vec::new());
+    }
+    plot_overlay(name, scenario, &runs, out, "cases")
+}
+
 /// `run --plot`: the figures of a finished run, from its in-memory series.
 pub fn plot_report(name: &str, report: &master::RunReport, out: &Path) -> Result<(), String> {
     let scenario = Scenario::load(crate::run::scenario_path(name)).ok();
-    for f in plot(&report.scenario, scenario.as_ref(), &report.series, out)? {
+    let mut files = plot_cases(&report.scenario, scenario.as_ref(), out)?;
+    files.extend(plot(
+        &report.scenario,
+        scenario.as_ref(),
+        &report.series,
+        out,
+    )?);
+    for f in files {
         println!("figure: {}", f.display());
     }
     Ok(())
@@ -236,12 +275,13 @@ pub fn plot(
 }
 
 /// Several runs of one scenario (the rows of a sweep) overlaid in the scenario's figures,
-/// one colour per run, into `<out>/figures/<name>-overlay*.{svg,png}`.
+/// one colour per run, into `<out>/figures/<name>-<suffix>*.{svg,png}`.
 pub fn plot_overlay(
     name: &str,
     scenario: Option<&Scenario>,
     runs: &[(String, TimeSeries)],
     out: &Path,
+    suffix: &str,
 ) -> Result<Vec<PathBuf>, String> {
     let mut merged: Vec<Figure> = Vec::new();
     let mut notes = Vec::new();
@@ -251,19 +291,33 @@ pub fn plot_overlay(
         for (i, f) in figs.into_iter().enumerate() {
             if merged.len() <= i {
                 let mut empty = f.clone();
-                empty.name = format!("{}-overlay", f.name);
+                empty.name = match f.name.strip_prefix(name) {
+                    Some(rest) => format!("{name}-{suffix}{rest}"),
+                    None => format!("{}-{suffix}", f.name),
+                };
                 empty.title = format!("{} ({} runs)", f.title, runs.len());
-                empty.panels.iter_mut().for_each(|p| p.curves.clear());
+                empty.run_note.clear();
+                for p in &mut empty.panels {
+                    if p.curves.len() > 1 {
+                        let names: Vec<&str> = p.curves.iter().map(|c| c.label.as_str()).collect();
+                        p.title = format!("{}: {}", p.title, names.join(", "));
+                    }
+                    p.curves.clear();
+                }
                 merged.push(empty);
             }
             for (j, p) in f.panels.into_iter().enumerate() {
                 if let Some(target) = merged[i].panels.get_mut(j) {
                     target.no_legend = false;
-                    target.curves.extend(p.curves.into_iter().map(|mut c| {
-                        c.label = format!("{label}: {}", c.label);
-                        c.color = Some(k);
-                        c
-                    }));
+                    // One legend entry per run; the curves of a run share its colour (the
+                    // single-run figure names them).
+                    target
+                        .curves
+                        .extend(p.curves.into_iter().enumerate().map(|(m, mut c)| {
+                            c.label = if m == 0 { label.clone() } else { String::new() };
+                            c.color = Some(k);
+                            c
+                        }));
                 }
             }
         }
@@ -383,6 +437,7 @@ fn figure(name: &str, title: String, cols: usize, panels: Vec<Panel>) -> Figure 
     Figure {
         name: name.into(),
         title,
+        run_note: String::new(),
         cols,
         panels,
         notes: Vec::new(),
@@ -454,34 +509,43 @@ fn generic(d: &mut Data, name: &str) -> Vec<Figure> {
     figures
 }
 
-/// Force fight: Euler angles, EMA torques and the surface twisting moment of one case.
+/// Force fight: Euler angles, EMA torques and the surface twisting moment of one case (one
+/// quantity a panel, so that the per-case overlay stays readable).
 fn force_fight(d: &mut Data, name: &str) -> Vec<Figure> {
     let case = d
         .param("ff.case")
         .map(|c| format!(" (case {c:.0})"))
         .unwrap_or_default();
+    let one = |d: &mut Data, title: &str, unit: &str, var: &str, label: &str, k: f64| {
+        d.panel(title, unit, &[(var, label, k, Line::Solid)])
+    };
     let p = vec![
-        d.panel(
-            "Euler angles",
-            "[deg]",
-            &[
-                ("att.phi", "roll φ", DEG, Line::Solid),
-                ("att.theta", "pitch θ", DEG, Line::Solid),
-                ("att.psi", "yaw ψ", DEG, Line::Solid),
-            ],
-        ),
-        d.panel(
-            "EMA motor torques",
-            "[N·m]",
-            &[
-                ("ema1.torque", "τ EMA1", 1.0, Line::Solid),
-                ("ema2.torque", "τ EMA2", 1.0, Line::Solid),
-            ],
-        ),
-        d.panel(
-            "Surface twisting moment",
+        one(d, "Roll angle φ", "[deg]", "att.phi", "φ", DEG),
+        one(d, "Heading ψ", "[deg]", "att.psi", "ψ", DEG),
+        one(d, "Pitch angle θ", "[deg]", "att.theta", "θ", DEG),
+        one(
+            d,
+            "Surface twisting moment M_t",
             "[kN·m]",
-            &[("aileron.twist_moment", "M_t,surface", 1e-3, Line::Solid)],
+            "aileron.twist_moment",
+            "M_t,surface",
+            1e-3,
+        ),
+        one(
+            d,
+            "EMA 1 motor torque",
+            "[N·m]",
+            "ema1.torque",
+            "τ EMA1",
+            1.0,
+        ),
+        one(
+            d,
+            "EMA 2 motor torque",
+            "[N·m]",
+            "ema2.torque",
+            "τ EMA2",
+            1.0,
         ),
         d.panel(
             "Right aileron",
@@ -492,8 +556,11 @@ fn force_fight(d: &mut Data, name: &str) -> Vec<Figure> {
                 ("aileron.station2.deflection", "station 2", DEG, Line::Solid),
             ],
         ),
+        one(d, "Roll rate p", "[deg/s]", "imu.p", "p", DEG),
     ];
-    vec![figure(name, format!("{name}: force fight{case}"), 2, p)]
+    let mut f = figure(name, format!("{name}: force fight"), 2, p);
+    f.run_note = case;
+    vec![f]
 }
 
 /// Rejected take-off: speeds with V1/VR/V2, gear forces, distance and lateral deviation.
@@ -677,16 +744,16 @@ fn autoland(d: &mut Data, name: &str) -> Vec<Figure> {
 
 /// Cruise turn: ground track, bank, altitude and speed.
 fn cruise_turn(d: &mut Data, name: &str) -> Vec<Figure> {
-    let mut track = Panel {
-        title: "Ground track".into(),
-        x_label: "longitude [deg]".into(),
-        y_label: "latitude [deg]".into(),
-        ..Panel::default()
-    };
-    track
-        .curves
-        .extend(d.xy("nav.lon", DEG, "nav.lat", DEG, "track"));
-    let bank = d.panel(
+    let mut panels = vec![d.panel(
+        "Course",
+        "[deg]",
+        &[
+            ("fms.chi_cmd", "commanded", DEG, Line::Dashed),
+            ("nav.track", "track", DEG, Line::Solid),
+            ("att.psi", "heading ψ", DEG, Line::Thin),
+        ],
+    )];
+    panels.push(d.panel(
         "Attitude",
         "[deg]",
         &[
@@ -694,29 +761,52 @@ fn cruise_turn(d: &mut Data, name: &str) -> Vec<Figure> {
             ("att.phi", "bank φ", DEG, Line::Solid),
             ("att.theta", "pitch θ", DEG, Line::Solid),
         ],
-    );
-    let alt = d.panel(
+    ));
+    panels.push(d.panel(
         "Altitude",
         "[ft]",
         &[
             ("fms.h_cmd", "commanded", FT, Line::Dashed),
             ("nav.h", "actual", FT, Line::Solid),
         ],
-    );
-    let spd = d.panel(
+    ));
+    panels.push(d.panel(
         "Speed",
         "[kt]",
         &[
             ("fms.v_cmd", "commanded", KT, Line::Dashed),
             ("air.tas", "TAS", KT, Line::Solid),
         ],
-    );
-    vec![figure(
-        name,
-        format!("{name}: cruise turn"),
-        2,
-        vec![track, bank, alt, spd],
-    )]
+    ));
+    panels.push(d.panel(
+        "Surface commands",
+        "[deg]",
+        &[
+            ("cmd.elevator", "elevator", DEG, Line::Solid),
+            ("cmd.aileron.right", "aileron right", DEG, Line::Solid),
+            ("cmd.rudder", "rudder", DEG, Line::Solid),
+        ],
+    ));
+    // The ground track only when latitude and longitude were recorded.
+    if d.col("nav.lat").is_some() && d.col("nav.lon").is_some() {
+        let mut track = Panel {
+            title: "Ground track".into(),
+            x_label: "longitude [deg]".into(),
+            y_label: "latitude [deg]".into(),
+            ..Panel::default()
+        };
+        track
+            .curves
+            .extend(d.xy("nav.lon", DEG, "nav.lat", DEG, "track"));
+        panels.push(track);
+    } else {
+        panels.push(d.panel(
+            "Throttle",
+            "[-]",
+            &[("eng[1].throttle", "throttle 1", 1.0, Line::Solid)],
+        ));
+    }
+    vec![figure(name, format!("{name}: cruise turn"), 2, panels)]
 }
 
 /// Our variable, its NASA column, the NASA-to-plot factor, our-to-plot factor, the unit.
@@ -884,7 +974,9 @@ fn nesc(d: &mut Data, name: &str, case: u32) -> Vec<Figure> {
         } else {
             format!("{name}-{}", i + 1)
         };
-        figs.push(figure(&stem, title.clone(), 3, chunk.to_vec()));
+        let mut chunk = chunk.to_vec();
+        chunk[0].no_legend = false;
+        figs.push(figure(&stem, title.clone(), 3, chunk));
     }
     figs
 }
@@ -1015,7 +1107,8 @@ fn render<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, fig: &Figure) -> Res
         )
         .map_err(err)?;
     }
-    let main = main.titled(&fig.title, (FONT, 20)).map_err(err)?;
+    let title = format!("{}{}", fig.title, fig.run_note);
+    let main = main.titled(&title, (FONT, 20)).map_err(err)?;
     let rows = fig.panels.len().div_ceil(fig.cols).max(1);
     let areas = main.split_evenly((rows, fig.cols));
     for (panel, area) in fig.panels.iter().zip(areas.iter()) {
@@ -1040,7 +1133,7 @@ fn draw_panel<DB: DrawingBackend>(
         .caption(&p.title, (FONT, 14))
         .margin(6)
         .x_label_area_size(34)
-        .y_label_area_size(64)
+        .y_label_area_size(y_label_width(p, y0, y1))
         .build_cartesian_2d(x0..x1, y0..y1)?;
     let ticks = p.y_ticks.clone();
     let fmt_y = move |v: &f64| match &ticks {
@@ -1062,7 +1155,8 @@ fn draw_panel<DB: DrawingBackend>(
         .axis_desc_style((FONT, 12))
         .x_label_formatter(&|v| short(*v, x1 - x0))
         .y_label_formatter(&fmt_y)
-        .light_line_style(RGBColor(235, 235, 235))
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(RGBColor(225, 225, 225))
         .draw()?;
     if curves.iter().all(|c| c.1.is_empty()) {
         area.draw_text(
@@ -1079,16 +1173,13 @@ fn draw_panel<DB: DrawingBackend>(
             Line::Dashed | Line::Thin => color.stroke_width(1),
         };
         let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 16, y)], style);
-        if matches!(c.line, Line::Dashed | Line::Overlay) {
-            chart
-                .draw_series(DashedLineSeries::new(pts, 6, 4, style))?
-                .label(&c.label)
-                .legend(legend);
+        let drawn = if matches!(c.line, Line::Dashed | Line::Overlay) {
+            chart.draw_series(DashedLineSeries::new(pts, 6, 4, style))?
         } else {
-            chart
-                .draw_series(LineSeries::new(pts, style))?
-                .label(&c.label)
-                .legend(legend);
+            chart.draw_series(LineSeries::new(pts, style))?
+        };
+        if !c.label.is_empty() {
+            drawn.label(&c.label).legend(legend);
         }
     }
     if p.no_legend || (p.curves.len() == 1 && p.curves[0].label == p.title) {
@@ -1102,6 +1193,19 @@ fn draw_panel<DB: DrawingBackend>(
         .label_font((FONT, 11))
         .draw()?;
     Ok(())
+}
+
+/// Room for the y tick labels (about 7 px a character) and the axis description.
+fn y_label_width(p: &Panel, y0: f64, y1: f64) -> u32 {
+    let chars = match &p.y_ticks {
+        Some(t) => t.iter().map(|s| s.chars().count()).max().unwrap_or(2),
+        None => [y0, y1, 0.5 * (y0 + y1)]
+            .iter()
+            .map(|v| short(*v, y1 - y0).chars().count())
+            .max()
+            .unwrap_or(4),
+    };
+    (chars as u32 * 7 + 28).clamp(48, 120)
 }
 
 /// The corner of the panel with the fewest data points (where the legend hides least).

@@ -72,18 +72,137 @@ pub fn run_cli(args: &[String]) -> Result<(), String> {
 }
 
 /// Run one scenario; returns the report (the CSV and summary are written even on failure).
+/// `force-fight` runs its case loop ([`run_force_fight`]).
 pub fn run(name: &str, out: &std::path::Path) -> Result<master::RunReport, String> {
     let path = scenario_path(name);
     let scenario = Scenario::load(&path).map_err(|e| e.to_string())?;
+    if scenario.name == "force-fight" {
+        return run_force_fight(&scenario, out);
+    }
+    run_scenario(&scenario, out)
+}
+
+/// The force-fight cases of the Actuators FMU (`ff.case` 0..6).
+pub const FORCE_FIGHT_CASES: [&str; 7] = [
+    "none",
+    "gain",
+    "delay",
+    "offset",
+    "stuck",
+    "runaway-up",
+    "runaway-down",
+];
+
+/// `force-fight`: the scenario once per actuator case (`actuators` parameter `ff.case`
+/// 0..6), each written as `force-fight-<case>.csv/.summary.json`, then
+/// `force-fight.summary.json` with every case's metrics under `metrics.cases` and the
+/// largest roll and heading differences from the case without deviation. Returns the report
+/// of the case without deviation, carrying the combined metrics.
+fn run_force_fight(base: &Scenario, out: &std::path::Path) -> Result<master::RunReport, String> {
+    use master::scenario::{Located, ParamValue};
+    use serde_json::{Map, Value as Json};
+    let act = base
+        .instance_index("actuators")
+        .ok_or("force-fight: the scenario has no `actuators` instance")?;
+    let mut cases = Map::new();
+    let mut reports = Vec::new();
+    let mut failed = Vec::new();
+    for (k, case) in FORCE_FIGHT_CASES.iter().enumerate() {
+        let mut sc = base.clone();
+        sc.name = format!("force-fight-{case}");
+        let f = &mut sc.fmus[act];
+        f.parameters.retain(|p| p.value.0 != "ff.case");
+        f.parameters.push(Located {
+            value: ("ff.case".into(), ParamValue::Integer(k as i64)),
+            location: f.location.clone(),
+        });
+        match run_scenario(&sc, out) {
+            Ok(r) => {
+                println!(
+                    "{}: {} ({:.1} s simulated in {:.2} s wall)",
+                    r.scenario,
+                    r.status.as_str(),
+                    r.sim_time_s,
+                    r.wall_time_s
+                );
+                let mut m = r.metrics.clone();
+                m.insert("ff.case".into(), Json::from(k));
+                m.insert("status".into(), Json::from(r.status.as_str()));
+                cases.insert((*case).into(), Json::Object(m));
+                reports.push(r);
+            }
+            Err(e) => {
+                failed.push(format!("case {case}: {e}"));
+            }
+        }
+    }
+    if !failed.is_empty() {
+        return Err(format!("force-fight: {}", failed.join("\n")));
+    }
+    // Euler angles of each case against the case without deviation.
+    let reference = &reports[0];
+    let diff = |r: &master::RunReport, name: &str| -> f64 {
+        let (Some(a), Some(b)) = (r.series.column(name), reference.series.column(name)) else {
+            return f64::NAN;
+        };
+        a.iter().zip(&b).fold(0.0_f64, |m, (x, y)| {
+            let d = (x - y + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            m.max(d.abs())
+        })
+    };
+    let mut metrics = Map::new();
+    let (mut max_dphi, mut max_dpsi) = (0.0_f64, 0.0_f64);
+    for (r, case) in reports.iter().zip(FORCE_FIGHT_CASES) {
+        let dphi = diff(r, "airframe.att.phi").to_degrees();
+        let dpsi = diff(r, "airframe.att.psi").to_degrees();
+        max_dphi = max_dphi.max(dphi);
+        max_dpsi = max_dpsi.max(dpsi);
+        if let Some(Json::Object(m)) = cases.get_mut(case) {
+            m.insert("max_roll_difference_deg".into(), num(dphi));
+            m.insert("max_heading_difference_deg".into(), num(dpsi));
+        }
+    }
+    metrics.insert("cases".into(), Json::Object(cases));
+    metrics.insert("max_roll_difference_deg".into(), num(max_dphi));
+    metrics.insert("max_heading_difference_deg".into(), num(max_dpsi));
+    let mut report = reports.swap_remove(0);
+    report.scenario = base.name.clone();
+    report.metrics = metrics.clone();
+    report.summary_path = out.join(format!("{}.summary.json", base.name));
+    let summary = serde_json::json!({
+        "scenario": base.name,
+        "status": "completed",
+        "cases": FORCE_FIGHT_CASES,
+        "case_summaries": FORCE_FIGHT_CASES
+            .iter()
+            .map(|c| format!("force-fight-{c}.summary.json"))
+            .collect::<Vec<_>>(),
+        "metrics": Json::Object(metrics),
+    });
+    std::fs::write(
+        &report.summary_path,
+        serde_json::to_string_pretty(&summary).unwrap_or_default(),
+    )
+    .map_err(|e| format!("{}: {e}", report.summary_path.display()))?;
+    Ok(report)
+}
+
+fn num(x: f64) -> serde_json::Value {
+    serde_json::Number::from_f64(x).map_or(serde_json::Value::Null, serde_json::Value::Number)
+}
+
+/// Run a loaded scenario.
+fn run_scenario(scenario: &Scenario, out: &std::path::Path) -> Result<master::RunReport, String> {
     let work = target_dir().join("master-work").join(&scenario.name);
-    let mut sim = Simulation::new(&scenario, &work).map_err(|e| e.to_string())?;
+    let mut sim = Simulation::new(scenario, &work).map_err(|e| e.to_string())?;
     let options = RunOptions {
         progress: None,
         metrics: crate::metrics::hook(&scenario.name),
     };
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
     let ssp = out.join(format!("{}.ssp", scenario.name));
-    master::export_ssp(&scenario, &ssp).map_err(|e| e.to_string())?;
+    master::export_ssp(scenario, &ssp).map_err(|e| e.to_string())?;
     match sim.run(out, &options) {
         Ok(r) => Ok(r),
         Err(failed) => Err(format!(

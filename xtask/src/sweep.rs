@@ -173,16 +173,21 @@ fn plot_rows(
             .iter()
             .zip(cells)
             .filter(|(_, v)| !v.is_empty())
-            .map(|(c, v)| format!("{c}={v}"))
+            .map(|(c, v)| {
+                format!(
+                    "{}={v}",
+                    c.split_once('.').map_or(c.as_str(), |(_, var)| var)
+                )
+            })
             .collect();
-        let label = if set.is_empty() || set.join(" ").len() > 48 {
+        let label = if set.is_empty() || set.join(" ").len() > 64 {
             format!("row {i}")
         } else {
             set.join(" ")
         };
         runs.push((label, crate::plot::read_csv(&csv)?));
     }
-    crate::plot::plot_overlay(&scenario.name, Some(scenario), &runs, dir)
+    crate::plot::plot_overlay(&scenario.name, Some(scenario), &runs, dir, "overlay")
 }
 
 /// Reads the DOE CSV (header row; `#` comment lines and blank lines skipped; RFC-4180 quotes).
@@ -393,9 +398,12 @@ pub fn sweep(
     let n = doe.rows.len();
     let next = AtomicUsize::new(0);
     let slots: Mutex<Vec<Option<RowResult>>> = Mutex::new(vec![None; n]);
-    let work_root = target_dir()
-        .join("master-work")
-        .join(format!("sweep-{}", scenario.name));
+    // Per process, so two sweeps of one scenario at once do not share directories.
+    let work_root = target_dir().join("master-work").join(format!(
+        "sweep-{}-{}",
+        scenario.name,
+        std::process::id()
+    ));
     let threads = threads.clamp(1, n.max(1));
     // Every row runs the same binaries: a private copy of each FMU, taken once, so a
     // `cargo xtask package` rewriting target/fmu during the sweep cannot change or break rows.
@@ -439,6 +447,7 @@ pub fn sweep(
             });
         }
     });
+    let _ = std::fs::remove_dir_all(&work_root);
     let slots = slots.into_inner().map_err(|_| "a worker thread panicked")?;
     Ok(slots
         .into_iter()
@@ -610,5 +619,50 @@ mod tests {
         assert_eq!(lines[0], "row,m.k,status,sim_time,wall_time,rtf,e,f,error");
         assert_eq!(lines[1], "0,1,error,0,0,0,0.5,,\"bad, \"\"x\"\"\"");
         assert_eq!(lines[2], "1,2,completed,0,0,0,,true,");
+    }
+
+    /// The oscillator FMUs, if packaged (`cargo xtask package`); the test is skipped otherwise.
+    fn oscillator() -> Option<Scenario> {
+        let sc = Scenario::load(crate::run::scenario_path("oscillator")).ok()?;
+        sc.fmus
+            .iter()
+            .all(|f| f.resolved_path().is_ok())
+            .then_some(sc)
+    }
+
+    #[test]
+    fn same_table_with_one_or_two_threads_and_failed_rows_reported() {
+        let Some(sc) = oscillator() else {
+            eprintln!("skipped: oscillator FMUs not packaged");
+            return;
+        };
+        let doe =
+            parse_doe("mass.m,spring.kc,stop_time\n1,1,2\n2,0.5,\n-1,1,\n1,x,\n0.5,2,1\n").unwrap();
+        let dir = std::env::temp_dir().join(format!("xtask-sweep-test-{}", std::process::id()));
+        let doe_path = dir.join("doe.csv");
+        let one = sweep(&sc, &doe, &doe_path, 1, &dir.join("t1")).unwrap();
+        let two = sweep(&sc, &doe, &doe_path, 2, &dir.join("t2")).unwrap();
+        let strip = |r: &[RowResult]| {
+            r.iter()
+                .map(|r| {
+                    (
+                        r.status.clone(),
+                        r.sim_time.to_bits(),
+                        r.metrics.clone(),
+                        r.error.clone(),
+                    )
+                })
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(strip(&one), strip(&two));
+        let status: Vec<&str> = one.iter().map(|r| r.status.as_str()).collect();
+        assert_eq!(
+            status,
+            ["completed", "completed", "error", "error", "completed"]
+        );
+        assert_eq!(one[0].sim_time, 2.0);
+        assert!(one[3].error.as_deref().unwrap().contains("spring.kc"));
+        assert!(one[0].metrics.contains_key("max_error_vs_analytic_m"));
+        let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -235,7 +235,9 @@ pub fn tas_from_eas(eas: f64, rho: f64) -> f64 {
 /// the sign of `mach` is kept (negative airspeed gives negative q_c).
 pub fn impact_pressure_from_mach(mach: f64, p: f64) -> f64 {
     let m2 = mach * mach;
-    (p * ((1.0 + 0.5 * (GAMMA - 1.0) * m2).powf(GAMMA / (GAMMA - 1.0)) - 1.0)).copysign(mach)
+    // γ/(γ−1) = 3.5: f^3.5 = f³·√f (f ≥ 1), without `powf`.
+    let f = 1.0 + 0.5 * (GAMMA - 1.0) * m2;
+    (p * (f * f * f * f.sqrt() - 1.0)).copysign(mach)
 }
 
 /// Mach number (–) from impact pressure `qc` (Pa) and static pressure `p` (Pa), subsonic

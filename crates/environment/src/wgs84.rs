@@ -125,6 +125,56 @@ impl Ellipsoid {
     /// h = (p − N cosφ) cosφ + (Z − N(1−e²) sinφ) sinφ, which is well conditioned at the poles. Valid
     /// for any point farther than a few km from the Earth centre.
     pub fn ecef_to_geodetic(&self, r: Vec3) -> Geodetic {
+        self.ecef_to_geodetic_trig(r).0
+    }
+
+    /// [`Ellipsoid::ecef_to_geodetic`] together with (sin φ, cos φ, sin λ, cos λ), the
+    /// inputs of [`dcm_ecef_to_ned_trig`].
+    ///
+    /// Off the polar axis the iteration runs on t = tanφ without trigonometric
+    /// functions: Bowring's start value t₀ = (Z + e'² b sin³θ)/(p − e² a cos³θ) with
+    /// tanθ = aZ/(bp), then t ← (Z + e² a t/√(1 + (1 − e²)t²))/p (the same fixed point
+    /// tanφ = (Z + e² N sinφ)/p, contracting by ≤ e² per pass) until t changes by less
+    /// than 4 ulp; φ = atan t, cos φ = 1/√(1 + t²), sin φ = t cos φ, sin λ = Y/p,
+    /// cos λ = X/p. Within 10⁻³ rad of the axis the latitude iteration of the
+    /// original form is used.
+    pub fn ecef_to_geodetic_trig(&self, r: Vec3) -> (Geodetic, [f64; 4]) {
+        let e2 = self.e2();
+        let a = self.a;
+        let b = self.b();
+        let p = (r.x * r.x + r.y * r.y).sqrt();
+        if !(p > 1e-3 * r.z.abs()) || !p.is_finite() {
+            let g = self.ecef_to_geodetic_axis(r);
+            let (sp, cp) = g.lat.sin_cos();
+            let (sl, cl) = g.lon.sin_cos();
+            return (g, [sp, cp, sl, cl]);
+        }
+        let lon = r.y.atan2(r.x);
+        let (sl, cl) = (r.y / p, r.x / p);
+        let (u, v) = (a * r.z, b * p);
+        let w = (u * u + v * v).sqrt();
+        let (st, ct) = (u / w, v / w);
+        let ep2 = e2 / (1.0 - e2);
+        let mut t = (r.z + ep2 * b * st * st * st) / (p - e2 * a * ct * ct * ct);
+        let k = 1.0 - e2;
+        for _ in 0..10 {
+            let next = (r.z + e2 * a * t / (1.0 + k * t * t).sqrt()) / p;
+            let d = (next - t).abs();
+            t = next;
+            if d <= 4.0 * f64::EPSILON * t.abs() {
+                break;
+            }
+        }
+        let lat = t.atan();
+        let c = 1.0 / (1.0 + t * t).sqrt();
+        let s = t * c;
+        let n = a / (1.0 - e2 * s * s).sqrt();
+        let h = (p - n * c) * c + (r.z - n * (1.0 - e2) * s) * s;
+        (Geodetic { lat, lon, h }, [s, c, sl, cl])
+    }
+
+    /// The latitude iteration of [`Ellipsoid::ecef_to_geodetic`] near the polar axis.
+    fn ecef_to_geodetic_axis(&self, r: Vec3) -> Geodetic {
         let e2 = self.e2();
         let a = self.a;
         let b = self.b();
@@ -177,6 +227,16 @@ pub fn meridian_radius(lat: f64) -> f64 {
 pub fn dcm_ecef_to_ned(lat: f64, lon: f64) -> Mat3 {
     let (sp, cp) = lat.sin_cos();
     let (sl, cl) = lon.sin_cos();
+    Mat3::from_rows([
+        [-sp * cl, -sp * sl, cp],
+        [-sl, cl, 0.0],
+        [-cp * cl, -cp * sl, -sp],
+    ])
+}
+
+/// [`dcm_ecef_to_ned`] from (sin φ, cos φ, sin λ, cos λ)
+/// (see [`Ellipsoid::ecef_to_geodetic_trig`]).
+pub fn dcm_ecef_to_ned_trig([sp, cp, sl, cl]: [f64; 4]) -> Mat3 {
     Mat3::from_rows([
         [-sp * cl, -sp * sl, cp],
         [-sl, cl, 0.0],

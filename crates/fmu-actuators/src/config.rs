@@ -410,7 +410,13 @@ impl ActuatorConfig {
 }
 
 fn surface(cx: &Ctx<'_>, t: &str, r: RawSurface) -> Result<SurfaceConfig, ConfigError> {
-    if !(r.min.is_finite() && r.max.is_finite() && r.min < r.max) {
+    // A non-finite limit is reported at its own line (robustness sweep, tests/bad_values.rs).
+    for (key, v) in [("min", r.min), ("max", r.max)] {
+        if !v.is_finite() {
+            return Err(cx.err(t, key, format!("must be a finite number, got {v}")));
+        }
+    }
+    if !(r.min < r.max) {
         return Err(cx.err(
             t,
             "max",
@@ -496,8 +502,17 @@ fn surface(cx: &Ctx<'_>, t: &str, r: RawSurface) -> Result<SurfaceConfig, Config
                 current_kp: cx.positive(&tc, "current_kp", c.current_kp)?,
                 current_ki: cx.non_negative(&tc, "current_ki", c.current_ki)?,
             };
-            if !(st.stop_up < 0.0 && st.stop_down > 0.0) {
+            // Infinite stops passed the sign test before (robustness sweep): refuse them.
+            for (key, v) in [("stop_up", st.stop_up), ("stop_down", st.stop_down)] {
+                if !v.is_finite() {
+                    return Err(cx.err(&tt, key, format!("must be a finite number, got {v}")));
+                }
+            }
+            if !(st.stop_up < 0.0) {
                 return Err(cx.err(&tt, "stop_up", "stops must satisfy stop_up < 0 < stop_down"));
+            }
+            if !(st.stop_down > 0.0) {
+                return Err(cx.err(&tt, "stop_down", "stops must satisfy stop_up < 0 < stop_down"));
             }
             if !(st.stop_up <= r.min && r.max <= st.stop_down) {
                 return Err(cx.err(t, "max", "command limits must lie within the mechanical stops"));
@@ -519,8 +534,10 @@ fn surface(cx: &Ctx<'_>, t: &str, r: RawSurface) -> Result<SurfaceConfig, Config
             if !((hg.share[0] + hg.share[1] - 1.0).abs() < 1e-9 && hg.share[0] >= 0.0 && hg.share[1] >= 0.0) {
                 return Err(cx.err(&th, "share", "shares must be >= 0 and sum to 1"));
             }
-            if !(hg.ch0.is_finite() && hg.ch_delta.is_finite()) {
-                return Err(cx.err(&th, "ch_delta", "must be finite"));
+            for (key, v) in [("ch0", hg.ch0), ("ch_delta", hg.ch_delta)] {
+                if !v.is_finite() {
+                    return Err(cx.err(&th, key, format!("must be a finite number, got {v}")));
+                }
             }
             let hinge = HingeParams {
                 area: cx.positive(&th, "area", hg.area)?,

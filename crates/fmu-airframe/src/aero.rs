@@ -144,7 +144,37 @@ pub struct AeroInputs {
     pub h_over_b: f64,
 }
 
+/// Number of [`Var`]s (the length of [`AeroInputs::values`]).
+pub const N_VARS: usize = Var::ALL.len();
+
 impl AeroInputs {
+    /// Every variable's value, indexed by `Var as usize` (the order of [`Var::ALL`]).
+    #[inline]
+    pub fn values(&self) -> [f64; N_VARS] {
+        [
+            self.alpha,
+            self.beta,
+            self.beta.abs(),
+            self.mach,
+            self.reynolds,
+            self.altitude,
+            self.flap,
+            self.slat,
+            self.elevator,
+            self.stabilizer,
+            self.aileron_left,
+            self.aileron_right,
+            self.rudder,
+            self.spoiler,
+            self.gear,
+            self.p_hat,
+            self.q_hat,
+            self.r_hat,
+            self.alpha_dot_hat,
+            self.h_over_b,
+        ]
+    }
+
     /// Value of one variable.
     pub fn get(&self, v: Var) -> f64 {
         match v {
@@ -188,13 +218,27 @@ pub struct Term {
 impl Term {
     /// Evaluate the term.
     pub fn eval(&mut self, x: &AeroInputs) -> f64 {
-        let mut args = [0.0; crate::table::MAX_DIMS];
-        for (a, v) in args.iter_mut().zip(&self.inputs) {
-            *a = x.get(*v);
-        }
-        let mut y = self.table.eval(&args[..self.inputs.len()]);
-        for v in &self.multiply {
-            y *= x.get(*v);
+        self.eval_values(&x.values())
+    }
+
+    /// Evaluate the term from [`AeroInputs::values`] (what [`Term::eval`] does, without
+    /// the per-variable dispatch).
+    #[inline]
+    pub fn eval_values(&mut self, v: &[f64; N_VARS]) -> f64 {
+        let mut y = match *self.inputs.as_slice() {
+            [] => self.table.eval(&[]),
+            [a] => self.table.eval(&[v[a as usize]]),
+            [a, b] => self.table.eval(&[v[a as usize], v[b as usize]]),
+            ref inputs => {
+                let mut args = [0.0; crate::table::MAX_DIMS];
+                for (a, var) in args.iter_mut().zip(inputs) {
+                    *a = v[*var as usize];
+                }
+                self.table.eval(&args[..inputs.len()])
+            }
+        };
+        for m in &self.multiply {
+            y *= v[*m as usize];
         }
         y
     }
@@ -338,10 +382,63 @@ pub struct AeroModel {
     pub cn: Vec<Term>,
     /// Ground effect.
     pub ground_effect: GroundEffect,
+    /// Far-field bound of `ground_effect` (a cache).
+    far: FarField,
 }
 
-fn sum(terms: &mut [Term], x: &AeroInputs) -> f64 {
-    terms.iter_mut().map(|t| t.eval(x)).sum()
+fn sum(terms: &mut [Term], v: &[f64; N_VARS]) -> f64 {
+    terms.iter_mut().map(|t| t.eval_values(v)).sum()
+}
+
+/// Far-field bound of the Phillips & Hunsaker ground effect for one parameter set:
+/// from `h_over_b` ≥ `hb_far` the correlations round to exactly (ζ_L, ζ_D) = (1, 1)
+/// in `f64`, so [`AeroModel::coefficients`] skips their nine `powf` and three `exp`.
+/// A cache (rebuilt when the parameters change); equal for every comparison.
+#[derive(Debug, Clone, Copy, Default)]
+struct FarField {
+    key: Option<GroundEffect>,
+    hb_far: f64,
+}
+
+impl PartialEq for FarField {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl FarField {
+    /// Smallest `h/b` (≥ 1) from which every correction term of
+    /// [`GroundEffect::factors`] is below 2⁻⁶⁰ in magnitude (∞ if none is found).
+    ///
+    /// ζ_D = 1 − A − B and ζ_L = 1 + C with A = dd·e^(−4.74 x^0.814),
+    /// B = x²·e^(−3.88 x^0.758), C = dl·288·x^0.787·e^(−9.14 x^0.327)/R_A^0.882;
+    /// each of |A|, |B|, |C| decreases monotonically for x ≥ 1 (their logarithmic
+    /// derivatives are negative there), and a term below 2⁻⁵⁴ leaves 1 ± term = 1
+    /// after rounding, so 2⁻⁶⁰ leaves a wide margin for the rounding of the terms.
+    fn threshold(g: &GroundEffect) -> f64 {
+        let (ra, rt) = (g.aspect_ratio, g.taper_ratio);
+        let dd = 1.0 - 0.157 * (rt.powf(0.775) - 0.373) * (ra.powf(0.417) - 1.27);
+        let dl = 1.0 - 2.25 * (rt.powf(0.00273) - 0.997) * (ra.powf(0.717) + 13.6);
+        let kc = (dl * 288.0 / ra.powf(0.882)).abs();
+        let tiny = (2.0f64).powi(-60);
+        let small = |x: f64| {
+            let a = dd.abs() * (-4.74 * x.powf(0.814)).exp();
+            let b = x * x * (-3.88 * x.powf(0.758)).exp();
+            let c = kc * x.powf(0.787) * (-9.14 * x.powf(0.327)).exp();
+            a < tiny && b < tiny && c < tiny
+        };
+        if !(dd.is_finite() && kc.is_finite()) {
+            return f64::INFINITY;
+        }
+        let mut x = 1.0;
+        while x < 1e12 {
+            if small(x) {
+                return x;
+            }
+            x *= 1.25;
+        }
+        f64::INFINITY
+    }
 }
 
 impl AeroModel {
@@ -356,23 +453,44 @@ impl AeroModel {
             cm: Vec::new(),
             cn: Vec::new(),
             ground_effect: GroundEffect::default(),
+            far: FarField::default(),
         }
     }
 
     /// Evaluate the coefficients (ground effect applied).
     pub fn coefficients(&mut self, x: &AeroInputs) -> Coefficients {
-        let cl_oge = sum(&mut self.cl, x);
-        let mut cd = sum(&mut self.cd, x);
-        let (zl, zd) = self.ground_effect.factors(x.h_over_b);
+        let v = x.values();
+        let cl_oge = sum(&mut self.cl, &v);
+        let mut cd = sum(&mut self.cd, &v);
+        let (zl, zd) = self.ground_factors(x.h_over_b);
         cd -= (1.0 - zd) * self.ground_effect.induced_k * cl_oge * cl_oge;
         Coefficients {
             cl: zl * cl_oge,
             cd,
-            cy: sum(&mut self.cy, x),
-            c_roll: sum(&mut self.c_roll, x),
-            cm: sum(&mut self.cm, x),
-            cn: sum(&mut self.cn, x),
+            cy: sum(&mut self.cy, &v),
+            c_roll: sum(&mut self.c_roll, &v),
+            cm: sum(&mut self.cm, &v),
+            cn: sum(&mut self.cn, &v),
         }
+    }
+
+    /// [`GroundEffect::factors`], with the exact (1, 1) of the Phillips & Hunsaker
+    /// correlations far from the ground taken without evaluating them.
+    #[inline]
+    fn ground_factors(&mut self, h_over_b: f64) -> (f64, f64) {
+        let g = self.ground_effect;
+        if g.model == GroundEffectModel::PhillipsHunsaker {
+            if self.far.key != Some(g) {
+                self.far = FarField {
+                    key: Some(g),
+                    hb_far: FarField::threshold(&g),
+                };
+            }
+            if h_over_b.max(0.01) >= self.far.hb_far {
+                return (1.0, 1.0);
+            }
+        }
+        g.factors(h_over_b)
     }
 
     /// Non-dimensional rates (p̂, q̂, r̂, α̇̂) for airspeed `v` (floored at `min_airspeed`).
@@ -394,10 +512,23 @@ impl AeroModel {
         beta: f64,
         cg: [f64; 3],
     ) -> ([f64; 3], [f64; 3]) {
+        let (sa, ca) = alpha.sin_cos();
+        let (sb, cb) = beta.sin_cos();
+        self.loads_trig(c, qbar, [ca, sa, cb, sb], cg)
+    }
+
+    /// [`AeroModel::loads`] from (cos α, sin α, cos β, sin β).
+    #[inline]
+    pub fn loads_trig(
+        &self,
+        c: &Coefficients,
+        qbar: f64,
+        [ca, sa, cb, sb]: [f64; 4],
+        cg: [f64; 3],
+    ) -> ([f64; 3], [f64; 3]) {
         let r = &self.reference;
         let qs = qbar * r.area;
         let (d, y, l) = (qs * c.cd, qs * c.cy, qs * c.cl);
-        let (ca, sa, cb, sb) = (alpha.cos(), alpha.sin(), beta.cos(), beta.sin());
         // F^b = C_bw [−D, Y, −L], C_bw = C_wbᵀ (physics.md §3.6).
         let wx = -d;
         let wy = y;
@@ -482,6 +613,34 @@ mod tests {
         }
         g.model = GroundEffectModel::McCormick;
         assert!((g.factors(0.1).1 - 0.719).abs() < 2e-3);
+    }
+
+    #[test]
+    fn far_field_shortcut_is_exact() {
+        let mut m = AeroModel::empty(Reference {
+            area: 122.6,
+            span: 34.1,
+            chord: 4.19,
+            moment_point: [0.0; 3],
+            min_airspeed: 1.0,
+        });
+        for (ra, rt) in [(9.48, 0.24), (5.0, 1.0), (12.0, 0.1)] {
+            m.ground_effect = GroundEffect {
+                model: GroundEffectModel::PhillipsHunsaker,
+                aspect_ratio: ra,
+                taper_ratio: rt,
+                induced_k: 0.039,
+                ..Default::default()
+            };
+            let mut hb = 0.005;
+            while hb < 5e4 {
+                assert_eq!(m.ground_factors(hb), m.ground_effect.factors(hb), "{hb}");
+                hb *= 1.01;
+            }
+            let far = m.far.hb_far;
+            assert!(far.is_finite() && far < 1e3, "{far}");
+            assert_eq!(m.ground_effect.factors(far), (1.0, 1.0));
+        }
     }
 
     #[test]

@@ -201,7 +201,8 @@ impl EngineData {
             Lapse::Mattingly { throttle_ratio } => {
                 let f = 1.0 + 0.2 * m * m;
                 let theta0 = amb.temperature / T0_SL * f;
-                let delta0 = amb.pressure / P0 * f.powf(3.5);
+                // f^3.5 = f³·√f (f ≥ 1), without `powf`.
+                let delta0 = amb.pressure / P0 * (f * f * f * f.sqrt());
                 let mut r = 1.0 - 0.49 * m.sqrt();
                 if theta0 > throttle_ratio {
                     r -= 3.0 * (theta0 - throttle_ratio) / (1.5 + m);
@@ -314,7 +315,7 @@ impl EngineData {
     pub fn output(&self, s: &EngineState, amb: &EngineAmbient) -> EngineOutput {
         let tmax = self.max_available(amb);
         let fwd = tmax * self.thrust_fraction(s.n1);
-        let net = fwd * (1.0 - (1.0 + self.reverse_k) * s.reverser);
+        let net = fwd * self.reverse_factor(s);
         EngineOutput {
             thrust: net,
             forward_thrust: fwd,
@@ -322,6 +323,20 @@ impl EngineData {
             fuel_flow: self.fuel_flow(fwd, amb),
             n1: s.n1,
         }
+    }
+
+    /// Net over forward thrust for the reverser deployment of `s`.
+    #[inline]
+    pub fn reverse_factor(&self, s: &EngineState) -> f64 {
+        1.0 - (1.0 + self.reverse_k) * s.reverser
+    }
+
+    /// Net thrust (N), what [`EngineData::output`] returns as `thrust`, given the
+    /// state's thrust fraction `fraction` = [`EngineData::thrust_fraction`]`(s.n1)`
+    /// (constant while N1 is held, e.g. over an RK4 step).
+    #[inline]
+    pub fn net_thrust(&self, s: &EngineState, fraction: f64, amb: &EngineAmbient) -> f64 {
+        self.max_available(amb) * fraction * self.reverse_factor(s)
     }
 
     /// Fuel flow (kg/s) at forward thrust `t` (N).

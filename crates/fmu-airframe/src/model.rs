@@ -134,7 +134,26 @@ pub struct Airframe {
     pub runway: Option<RunwayFrame>,
     /// Use inertial (instead of Earth-relative) body rates in the aerodynamic damping terms.
     pub damping_uses_inertial_rates: bool,
+    /// Air data of the state at the end of the last substep (a cache, see [`AirCache`]).
+    air_cache: Option<AirCache>,
 }
+
+/// Air data computed for one state, Earth model, wind and ISA offset. The end of a
+/// substep needs it (engines, α̇), and the same state is the first RK4 stage of the
+/// next substep and the state the outputs are computed at; a lookup compares every
+/// input bit for bit, so a hit returns exactly what [`air_data`] would.
+#[derive(Debug, Clone, Copy)]
+struct AirCache {
+    body: RigidBodyState,
+    eom: Eom,
+    wind_ned: Vec3,
+    delta_isa: f64,
+    air: AirData,
+}
+
+/// Thrust fractions held over a substep, for up to this many engines (more engines
+/// are evaluated at every stage).
+const HELD_ENGINES: usize = 8;
 
 /// Atmosphere at geometric altitude `h` (clamped to the US76 range).
 pub fn atmosphere_at(h: f64, delta_isa: f64) -> AtmosphereState {
@@ -170,7 +189,18 @@ impl Airframe {
             delta_isa: 0.0,
             runway: None,
             damping_uses_inertial_rates: false,
+            air_cache: None,
         }
+    }
+
+    /// The cached air data if it was computed for exactly this state and environment.
+    fn cached_air(&self, s: &RigidBodyState) -> Option<AirData> {
+        let c = self.air_cache.as_ref()?;
+        (c.body == *s
+            && c.eom == self.eom
+            && c.wind_ned == self.wind_ned
+            && c.delta_isa.to_bits() == self.delta_isa.to_bits())
+        .then_some(c.air)
     }
 
     /// Current mass properties.
@@ -180,7 +210,8 @@ impl Airframe {
 
     /// Air data at a rigid-body state.
     pub fn air_data(&self, s: &RigidBodyState) -> AirData {
-        air_data(&self.eom, s, self.wind_ned, self.delta_isa)
+        self.cached_air(s)
+            .unwrap_or_else(|| air_data(&self.eom, s, self.wind_ned, self.delta_isa))
     }
 
     /// Height of the ground-effect wing point above the runway plane over span (h/b);
@@ -191,7 +222,7 @@ impl Airframe {
 
     /// Aerodynamic and propulsive loads at a state (engine state held).
     pub fn load_breakdown(&mut self, s: &RigidBodyState, m: &MassProps) -> LoadBreakdown {
-        compute_loads(self, s, m)
+        compute_loads(self, s, m, None)
     }
 
     /// Set α̇'s memory to the current α (call after changing the state by hand).
@@ -210,8 +241,20 @@ impl Airframe {
             let mut body = self.state.body;
             let eom = self.eom;
             let external = self.external;
+            // N1 and the reverser are held over the substep, so are the thrust fractions.
+            let mut held = [0.0; HELD_ENGINES];
+            let n_eng = self.aircraft.engines.len();
+            for ((f, e), st) in held
+                .iter_mut()
+                .zip(&self.aircraft.engines)
+                .zip(&self.state.engines)
+            {
+                *f = e.thrust_fraction(st.n1);
+            }
+            let held = (n_eng <= HELD_ENGINES && self.state.engines.len() == n_eng)
+                .then_some(&held[..n_eng]);
             eom.rk4_step(&mut body, h, &m, |s| {
-                let b = compute_loads(self, s, &m);
+                let b = compute_loads(self, s, &m, held);
                 Loads {
                     force: b.aero_force + b.thrust_force + external.force,
                     moment: b.aero_moment + b.thrust_moment + external.moment,
@@ -221,6 +264,13 @@ impl Airframe {
             self.state.body = body;
             // Engines, fuel and α̇ between substeps.
             let ad = self.air_data(&self.state.body);
+            self.air_cache = Some(AirCache {
+                body: self.state.body,
+                eom: self.eom,
+                wind_ned: self.wind_ned,
+                delta_isa: self.delta_isa,
+                air: ad,
+            });
             let amb = EngineAmbient {
                 pressure: ad.atm.p,
                 temperature: ad.atm.t,
@@ -249,8 +299,20 @@ impl Airframe {
 
 /// Air data for a state over an Earth model, with wind (NED) and ISA offset.
 pub fn air_data(eom: &Eom, s: &RigidBodyState, wind_ned: Vec3, delta_isa: f64) -> AirData {
-    let pos = eom.geodetic(s);
-    let c_ne = environment::wgs84::dcm_ecef_to_ned(pos.lat, pos.lon);
+    air_data_with(eom, s, wind_ned, delta_isa, true)
+}
+
+/// [`air_data`]; `cas` is left 0 unless `with_cas` (it costs two `powf`).
+#[inline]
+fn air_data_with(
+    eom: &Eom,
+    s: &RigidBodyState,
+    wind_ned: Vec3,
+    delta_isa: f64,
+    with_cas: bool,
+) -> AirData {
+    let (pos, trig) = eom.earth.ellipsoid().ecef_to_geodetic_trig(s.pos_ecef);
+    let c_ne = environment::wgs84::dcm_ecef_to_ned_trig(trig);
     let c_bn = c_ne.mul_mat(&s.q_eb.to_dcm()).transpose();
     let v_air = s.vel_body - c_bn.mul_vec(wind_ned);
     let tas = v_air.norm();
@@ -271,8 +333,33 @@ pub fn air_data(eom: &Eom, s: &RigidBodyState, wind_ned: Vec3, delta_isa: f64) -
         beta,
         mach,
         qbar: 0.5 * atm.rho * tas * tas,
-        cas: atmosphere::cas_from_mach(mach, atm.p),
+        cas: if with_cas {
+            atmosphere::cas_from_mach(mach, atm.p)
+        } else {
+            0.0
+        },
         c_bn,
+    }
+}
+
+/// (cos α, sin α, cos β, sin β) from the air-relative velocity: with
+/// u_xz = √(u² + w²), cos α = u/u_xz, sin α = w/u_xz, sin β = v/V, cos β = u_xz/V
+/// (α = atan2(w, u), β = asin(v/V) of [`air_data`]); the angles' own sines and
+/// cosines where those quotients are undefined.
+fn flow_trig(ad: &AirData) -> [f64; 4] {
+    let v = ad.v_air;
+    let uxz = (v.x * v.x + v.z * v.z).sqrt();
+    if uxz > 0.0 && ad.tas > 0.0 && uxz.is_finite() {
+        [
+            v.x / uxz,
+            v.z / uxz,
+            uxz / ad.tas,
+            (v.y / ad.tas).clamp(-1.0, 1.0),
+        ]
+    } else {
+        let (sa, ca) = ad.alpha.sin_cos();
+        let (sb, cb) = ad.beta.sin_cos();
+        [ca, sa, cb, sb]
     }
 }
 
@@ -287,8 +374,23 @@ fn h_over_b(ac: &Aircraft, runway: Option<&RunwayFrame>, s: &RigidBodyState, cg:
     }
 }
 
-fn compute_loads(af: &mut Airframe, s: &RigidBodyState, m: &MassProps) -> LoadBreakdown {
-    let ad = air_data(&af.eom, s, af.wind_ned, af.delta_isa);
+/// Loads at a state; `held` are the engines' thrust fractions if the caller holds them
+/// (one per engine), else they are computed from the engine states.
+fn compute_loads(
+    af: &mut Airframe,
+    s: &RigidBodyState,
+    m: &MassProps,
+    held: Option<&[f64]>,
+) -> LoadBreakdown {
+    // Only the Bartel & Young lapse reads the calibrated airspeed.
+    let ad = af.cached_air(s).unwrap_or_else(|| {
+        let with_cas = af
+            .aircraft
+            .engines
+            .iter()
+            .any(|e| !matches!(e.lapse, crate::engine::Lapse::Mattingly { .. }));
+        air_data_with(&af.eom, s, af.wind_ned, af.delta_isa, with_cas)
+    });
     let rates = if af.damping_uses_inertial_rates {
         s.omega_bi
     } else {
@@ -329,7 +431,7 @@ fn compute_loads(af: &mut Airframe, s: &RigidBodyState, m: &MassProps) -> LoadBr
     let (f, mo) = af
         .aircraft
         .aero
-        .loads(&coeffs, ad.qbar, ad.alpha, ad.beta, m.cg.to_array());
+        .loads_trig(&coeffs, ad.qbar, flow_trig(&ad), m.cg.to_array());
     let amb = EngineAmbient {
         pressure: ad.atm.p,
         temperature: ad.atm.t,
@@ -339,9 +441,12 @@ fn compute_loads(af: &mut Airframe, s: &RigidBodyState, m: &MassProps) -> LoadBr
     };
     let mut tf = Vec3::ZERO;
     let mut tm = Vec3::ZERO;
-    for (e, st) in af.aircraft.engines.iter().zip(&af.state.engines) {
-        let out = e.output(st, &amb);
-        let fv = e.direction * out.thrust;
+    for (i, (e, st)) in af.aircraft.engines.iter().zip(&af.state.engines).enumerate() {
+        let fraction = match held {
+            Some(f) => f[i],
+            None => e.thrust_fraction(st.n1),
+        };
+        let fv = e.direction * e.net_thrust(st, fraction, &amb);
         tf += fv;
         tm += (e.position - m.cg).cross(fv);
     }

@@ -218,8 +218,17 @@ impl Table {
     ///
     /// # Panics
     /// If `x` has fewer entries than the table has axes.
-    #[inline]
+    #[inline(always)]
     pub fn eval(&mut self, x: &[f64]) -> f64 {
+        if self.axes.is_empty() {
+            return self.values[0];
+        }
+        self.eval_axes(x)
+    }
+
+    /// [`Table::eval`] for one or more axes.
+    #[inline(never)]
+    fn eval_axes(&mut self, x: &[f64]) -> f64 {
         let d = self.axes.len();
         assert!(
             x.len() >= d,
@@ -227,7 +236,6 @@ impl Table {
             x.len()
         );
         match d {
-            0 => self.values[0],
             1 => self.eval_1d(x[0]),
             2 => self.eval_2d(x[0], x[1]),
             _ => self.eval_nd(x),

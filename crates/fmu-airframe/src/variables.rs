@@ -974,7 +974,7 @@ pub const VARIABLES: &[VarSpec] = &[
         .describe("At-rest mode: distance of the CG from the threshold along the centreline"),
     VarSpec::real("solver.dt", vr::SOLVER_DT)
         .parameter()
-        .start_real(0.02)
+        .start_real(0.005)
         .range(1e-05, 0.1)
         .unit("s")
         .describe("Largest internal RK4 step; each communication step is split into equal substeps no longer than this"),

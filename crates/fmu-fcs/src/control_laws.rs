@@ -102,6 +102,12 @@ impl PitchLoop {
 /// roll loop stays below the limit.
 pub const BANK_MARGIN: f64 = 0.5 * DEG;
 
+/// Bank-command rate above which the roll integrator holds (rad/s). The bank ramps of a
+/// course change run at 5 °/s; the slow bank corrections of the course loop (a few tenths
+/// of a degree per second) keep the integrator trimming, so a steady roll asymmetry (an
+/// aileron actuator runaway, force-fight use case) leaves no steady bank error.
+pub const HOLD_RATE: f64 = 1.0 * DEG;
+
 /// Roll-attitude hold: `δa = k(q̄)·[Kφ(φc−φ) + Ki∫(φc−φ) − Kp p]` (positive rolls right).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RollLoop {
@@ -159,7 +165,7 @@ impl RollLoop {
         // bank command moves it holds, so the aileron that sustains the roll rate does
         // not wind it up and the bank does not overshoot the end of a bank ramp.
         let band = self.pi.band;
-        if p_c.abs() > 0.1 * DEG {
+        if p_c.abs() > HOLD_RATE {
             self.pi.band = 0.0;
         }
         let u = self.pi.step(phi_c - phi, -self.k_p * (p - p_c), dt);

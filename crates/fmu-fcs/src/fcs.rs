@@ -279,6 +279,9 @@ pub struct FcsState {
     /// Mode CourseChange: altitude (m), speed (m/s) and course (rad) held, taken at the
     /// first tick.
     pub hold: [f64; 3],
+    /// Approach: the speed at the entry into AP (m/s, at least V_app); the approach speed
+    /// command never exceeds it, so an approach entered slow does not accelerate.
+    pub ap_v_max: f64,
 }
 impl_snapshot!(FcsState {
     time,
@@ -302,7 +305,8 @@ impl_snapshot!(FcsState {
     prev_state,
     cmd,
     guidance,
-    hold
+    hold,
+    ap_v_max
 });
 
 /// The flight control system.
@@ -613,10 +617,11 @@ impl Fcs {
                     };
                     st.tecs.reset(thr0, s.theta);
                     st.approach = Approach { ..st.approach };
+                    st.ap_v_max = s.tas.max(self.params.v_app);
                 }
                 // Speed: the plan's speed, decelerating to V_app inside 8 km of the threshold.
                 let v_cap = self.params.v_app + ((dist_thr - 8000.0).max(0.0) * 0.006);
-                let v_c = rf.v.min(v_cap).max(self.params.v_app);
+                let v_c = rf.v.min(v_cap).min(st.ap_v_max).max(self.params.v_app);
                 g.v_cmd = v_c;
                 // Vertical deviation from the glide path (ILS, else runway geometry).
                 let gp_x = 15.24 / rw.glide_slope.tan(); // GP antenna for a 50 ft RDH

@@ -309,6 +309,94 @@ impl<'a> Lines<'a> {
     }
 }
 
+/// Refuses the TOML literals `nan` and `inf` (with any sign) written as a value: no time,
+/// step size, interval or parameter of a scenario may be non-finite (docs/robustness.md).
+/// A scan of text that already parsed as TOML, skipping strings, comments, keys and table
+/// headers, so that the error names the line and the key.
+fn refuse_non_finite(lines: &Lines<'_>, text: &str) -> Result<(), Error> {
+    let b = text.as_bytes();
+    let is_tok = |c: u8| c.is_ascii_alphanumeric() || matches!(c, b'+' | b'-' | b'_' | b'.');
+    let (mut i, mut depth, mut value_side, mut line_start) = (0, 0usize, false, true);
+    let (mut key, mut key_from) = (String::new(), 0);
+    while i < b.len() {
+        if line_start {
+            line_start = false;
+            value_side = depth > 0;
+            key_from = i;
+            if depth == 0 && text[i..].trim_start_matches([' ', '\t']).starts_with('[') {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1; // a table header
+                }
+                continue;
+            }
+        }
+        let c = b[i];
+        match c {
+            b'\n' => {
+                line_start = true;
+                i += 1;
+            }
+            b'#' => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+            }
+            b'"' | b'\'' => {
+                let q = if c == b'"' { "\"\"\"" } else { "'''" };
+                if text[i..].starts_with(q) {
+                    let Some(end) = text[i + 3..].find(q) else {
+                        return Ok(());
+                    };
+                    i += 3 + end + 3;
+                } else {
+                    i += 1;
+                    while i < b.len() && b[i] != c && b[i] != b'\n' {
+                        i += if c == b'"' && b[i] == b'\\' { 2 } else { 1 };
+                    }
+                    i += 1;
+                }
+            }
+            b'=' => {
+                let k = text[key_from..i].trim();
+                key = k.rsplit([',', '{']).next().unwrap_or(k).trim().to_owned();
+                value_side = true;
+                i += 1;
+            }
+            b'[' | b'{' if value_side => {
+                depth += 1;
+                key_from = i + 1;
+                i += 1;
+            }
+            b']' | b'}' if value_side => {
+                depth = depth.saturating_sub(1);
+                i += 1;
+            }
+            b',' => {
+                key_from = i + 1;
+                i += 1;
+            }
+            c if is_tok(c) => {
+                let s = i;
+                while i < b.len() && is_tok(b[i]) {
+                    i += 1;
+                }
+                let tok = &text[s..i];
+                if value_side
+                    && !text[i..].trim_start_matches([' ', '\t']).starts_with('=')
+                    && matches!(tok, "nan" | "+nan" | "-nan" | "inf" | "+inf" | "-inf")
+                {
+                    return Err(scenario_err(
+                        lines.at(s..i, key.clone()),
+                        format!("`{key} = {tok}`: numbers in a scenario must be finite"),
+                    ));
+                }
+            }
+            _ => i += 1,
+        }
+    }
+    Ok(())
+}
+
 fn scenario_err(location: Location, message: impl Into<String>) -> Error {
     Error::Scenario {
         location,
@@ -416,6 +504,7 @@ impl Scenario {
     pub fn parse(text: &str, file: &Path) -> Result<Scenario, Error> {
         let lines = Lines::new(file, text);
         let raw: RawScenario = toml::from_str(text).map_err(|e| syntax_err(&lines, text, &e))?;
+        refuse_non_finite(&lines, text)?;
         let whole = Location {
             file: file.to_path_buf(),
             line: None,
@@ -455,6 +544,7 @@ impl Scenario {
         let mut includes: Vec<RawInclude> = Vec::new();
         for (l, t) in inc_lines.iter().zip(&inc_texts) {
             includes.push(toml::from_str(t).map_err(|e| syntax_err(l, t, &e))?);
+            refuse_non_finite(l, t)?;
         }
         // Every source: its lines, and its directory for relative FMU paths.
         let mut srcs: Vec<(&Lines<'_>, PathBuf)> = inc_lines

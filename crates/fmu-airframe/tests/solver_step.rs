@@ -1,0 +1,124 @@
+//! Accuracy of the FMU's default internal step (`solver.dt` = 20 ms, one RK4 step per
+//! 20 ms communication step) against a 1 ms reference, for the trimmed cruise and an
+//! elevator doublet at FL390 / M0.78 / 65 t. The README's "Performance" section quotes
+//! the numbers this prints (`cargo test --release -p fmu-airframe --test solver_step -- --nocapture`).
+
+use environment::atmosphere;
+use environment::wgs84::EarthModel;
+use fmu_airframe::aircraft::Aircraft;
+use fmu_airframe::model::Airframe;
+use fmu_airframe::trim::TrimTarget;
+
+const FT: f64 = 0.3048;
+
+/// (α, q, θ, h, TAS) sampled every 20 ms.
+type Trace = Vec<[f64; 5]>;
+
+/// Trimmed cruise, then an elevator doublet of `amp` rad (up for 1 s from t = 1 s,
+/// down for 1 s) if `amp` ≠ 0; `t_end` s at 20 ms steps, each in `substeps` RK4 steps.
+fn run(substeps: usize, amp: f64, t_end: f64) -> Trace {
+    let mut af = Airframe::new(
+        Aircraft::builtin("a320").expect("load a320"),
+        EarthModel::Wgs84Rotating,
+    );
+    let h = 39_000.0 * FT;
+    let r = af
+        .trim_flight(&TrimTarget {
+            lat: 0.8,
+            lon: 0.1,
+            altitude: h,
+            tas: 0.78 * atmosphere::isa(h).a,
+            heading: 1.0,
+            gamma: 0.0,
+            mass: 65_000.0,
+        })
+        .expect("cruise trim");
+    let dt = 0.02;
+    let n = (t_end / dt).round() as usize;
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let t = k as f64 * dt;
+        af.controls.elevator = r.elevator
+            + if (1.0..2.0).contains(&t) {
+                -amp
+            } else if (2.0..3.0).contains(&t) {
+                amp
+            } else {
+                0.0
+            };
+        af.step(dt, substeps);
+        let s = af.state.body;
+        let ad = af.air_data(&s);
+        let (_, theta, _) = af.eom.euler(&s);
+        out.push([ad.alpha, s.omega_bi.y, theta, ad.pos.h, ad.tas]);
+    }
+    out
+}
+
+/// Largest |a − b| per channel.
+fn worst(a: &Trace, b: &Trace) -> [f64; 5] {
+    let mut w = [0.0f64; 5];
+    for (x, y) in a.iter().zip(b) {
+        for i in 0..5 {
+            w[i] = w[i].max((x[i] - y[i]).abs());
+        }
+    }
+    w
+}
+
+/// Largest |a − a₀| per channel (the size of the response).
+fn excursion(a: &Trace) -> [f64; 5] {
+    let mut w = [0.0f64; 5];
+    for x in a {
+        for i in 0..5 {
+            w[i] = w[i].max((x[i] - a[0][i]).abs());
+        }
+    }
+    w
+}
+
+fn show(label: &str, e: [f64; 5]) {
+    println!(
+        "{label}: alpha {:.2e} deg, q {:.2e} deg/s, theta {:.2e} deg, h {:.2e} m, TAS {:.2e} m/s",
+        e[0].to_degrees(),
+        e[1].to_degrees(),
+        e[2].to_degrees(),
+        e[3],
+        e[4]
+    );
+}
+
+#[test]
+fn doublet_at_20_ms_matches_1_ms_reference() {
+    let amp = 2f64.to_radians();
+    let reference = run(20, amp, 20.0);
+    let at_20 = run(1, amp, 20.0);
+    let at_5 = run(4, amp, 20.0);
+    let size = excursion(&reference);
+    let (e20, e5) = (worst(&at_20, &reference), worst(&at_5, &reference));
+    show("doublet response (max excursion)", size);
+    show("doublet, 20 ms vs 1 ms", e20);
+    show("doublet,  5 ms vs 1 ms", e5);
+    // The short-period response (≈ 1.6 deg of α, 2.7 deg/s of q) to a 2 deg doublet is
+    // reproduced to about 0.1 % of its size at 20 ms (asserted: 0.3 %). The error is
+    // first order in the step (×4.7 from 5 ms): it comes from what is held over a
+    // step (the α̇ estimate, N1), not from RK4's fourth-order truncation.
+    for i in 0..3 {
+        assert!(e20[i] < 3e-3 * size[i], "channel {i}: {} vs {}", e20[i], size[i]);
+    }
+    assert!(e20[3] < 0.01, "height {} m", e20[3]);
+    assert!(e20[4] < 1e-3, "TAS {} m/s", e20[4]);
+}
+
+#[test]
+fn cruise_at_20_ms_matches_1_ms_reference() {
+    let reference = run(20, 0.0, 60.0);
+    let at_20 = run(1, 0.0, 60.0);
+    let e20 = worst(&at_20, &reference);
+    show("cruise 60 s, 20 ms vs 1 ms", e20);
+    assert!(e20[0] < 1e-5f64.to_radians(), "alpha {}", e20[0]);
+    assert!(e20[1] < 1e-5f64.to_radians(), "q {}", e20[1]);
+    assert!(e20[2] < 1e-5f64.to_radians(), "theta {}", e20[2]);
+    assert!(e20[3] < 1e-3, "height {} m", e20[3]);
+    assert!(e20[4] < 1e-4, "TAS {} m/s", e20[4]);
+}
