@@ -21,6 +21,8 @@ pub const TARGETS: &[&str] = &[
     "model_description",
     "fmi_bouncing_ball",
     "fmi_gain",
+    "fmi_oscillator_mass",
+    "fmi_oscillator_spring",
     "fmi_gear",
     "fmi_actuators",
     "fmi_airframe",

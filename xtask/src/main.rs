@@ -24,7 +24,9 @@ mod test;
 use std::process::ExitCode;
 
 fn usage() -> ExitCode {
-    eprintln!("usage: cargo xtask <package [name] | test | run <scenario> [--plot] | plot <scenario> | sweep <scenario> <doe.csv> | bench>");
+    eprintln!(
+        "usage: cargo xtask <package [name] | test | run <scenario> [--plot] | plot <scenario> | sweep <scenario> <doe.csv> | bench>"
+    );
     ExitCode::from(2)
 }
 

@@ -30,10 +30,16 @@ fn oscillator(r: &RunReport, moving: bool) -> Map<String, Json> {
     for (i, &t) in r.series.time.iter().enumerate() {
         let (a, b) = if moving {
             // x(0) = 0, v(0) = (1, 0): x1 = (sin t + sin(√3 t)/√3)/2, x2 = (sin t − sin(√3 t)/√3)/2.
-            (0.5 * (t.sin() + (w2 * t).sin() / w2), 0.5 * (t.sin() - (w2 * t).sin() / w2))
+            (
+                0.5 * (t.sin() + (w2 * t).sin() / w2),
+                0.5 * (t.sin() - (w2 * t).sin() / w2),
+            )
         } else {
             // x(0) = (1, 0), v(0) = 0: x1 = (cos t + cos √3 t)/2, x2 = (cos t − cos √3 t)/2.
-            (0.5 * (t.cos() + (w2 * t).cos()), 0.5 * (t.cos() - (w2 * t).cos()))
+            (
+                0.5 * (t.cos() + (w2 * t).cos()),
+                0.5 * (t.cos() - (w2 * t).cos()),
+            )
         };
         err = err.max((x1[i] - a).abs()).max((x2[i] - b).abs());
     }
@@ -84,21 +90,24 @@ fn course_metrics(r: &RunReport, m: &mut Map<String, Json>) {
         return;
     }
     let err: Vec<f64> = (0..n).map(|i| wrap_pi(track[i] - chi[i]).abs()).collect();
-    m.insert("final_course_error_deg".into(), num(err[n - 1].to_degrees()));
+    m.insert(
+        "final_course_error_deg".into(),
+        num(err[n - 1].to_degrees()),
+    );
     // The course command steps at the turn: capture = first time after the last command
     // change at which the error is below 1 deg.
     let last_change = (1..n).rev().find(|&i| (chi[i] - chi[i - 1]).abs() > 1e-9);
-    if let Some(k) = last_change {
-        if let Some(c) = (k..n).find(|&i| err[i] < 1f64.to_radians()) {
-            m.insert(
-                "course_capture_time_s".into(),
-                num(r.series.time[c] - r.series.time[k]),
-            );
-            m.insert(
-                "max_course_error_after_capture_deg".into(),
-                num(err[c..].iter().fold(0.0_f64, |a, &b| a.max(b)).to_degrees()),
-            );
-        }
+    if let Some(k) = last_change
+        && let Some(c) = (k..n).find(|&i| err[i] < 1f64.to_radians())
+    {
+        m.insert(
+            "course_capture_time_s".into(),
+            num(r.series.time[c] - r.series.time[k]),
+        );
+        m.insert(
+            "max_course_error_after_capture_deg".into(),
+            num(err[c..].iter().fold(0.0_f64, |a, &b| a.max(b)).to_degrees()),
+        );
     }
     let h0 = h[0];
     let dh = h.iter().fold(0.0_f64, |a, &b| a.max((b - h0).abs()));
@@ -128,7 +137,10 @@ fn force_fight(r: &RunReport) -> Map<String, Json> {
         }
     }
     if let Some(d) = col(r, "actuators.surface.aileron.right") {
-        m.insert("max_right_aileron_deg".into(), num(max_abs(&d).to_degrees()));
+        m.insert(
+            "max_right_aileron_deg".into(),
+            num(max_abs(&d).to_degrees()),
+        );
     }
     m
 }

@@ -687,12 +687,13 @@ fn city_pair(d: &mut Data, name: &str) -> Vec<Figure> {
 /// Autoland: vertical path with the 3° glide path and the flare, lateral track.
 fn autoland(d: &mut Data, name: &str) -> Vec<Figure> {
     let mut glide = Panel {
-        title: "Glide path and flare".into(),
+        title: "Glide path".into(),
         x_label: "distance from threshold x_rwy [m]".into(),
         y_label: "height above runway [m]".into(),
         ..Panel::default()
     };
-    if let Some(c) = d.xy("kin.rwy.x", 1.0, "kin.rwy.z", -1.0, "CG height") {
+    let height = d.xy("kin.rwy.x", 1.0, "kin.rwy.z", -1.0, "CG height");
+    if let Some(c) = &height {
         let x0 =
             c.x.iter()
                 .copied()
@@ -700,7 +701,7 @@ fn autoland(d: &mut Data, name: &str) -> Vec<Figure> {
                 .fold(0.0, f64::min);
         // 3° beam through the glide-slope antenna (about 300 m past the threshold).
         let tan = (3.0 * PI / 180.0).tan();
-        glide.curves.push(c);
+        glide.curves.push(c.clone());
         glide.curves.push(Curve {
             label: "3° glide path".into(),
             x: vec![x0, 300.0],
@@ -709,14 +710,60 @@ fn autoland(d: &mut Data, name: &str) -> Vec<Figure> {
             color: None,
         });
     }
-    let flare = d.panel(
-        "Flare",
+    // The flare window: from 30 m radio altitude to 10 s after touchdown (radio altitude within
+    // 0.3 m of its lowest value).
+    let window = d.col("radio.alt").and_then(|(_, h)| {
+        let t = &d.series.time;
+        let i0 = h.iter().position(|&v| v < 30.0)?;
+        let floor = h[i0..]
+            .iter()
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        let i1 = (i0..h.len())
+            .find(|&i| h[i] <= floor + 0.3)
+            .unwrap_or(h.len() - 1);
+        Some((t[i0], t[i1] + 10.0))
+    });
+    let mut flare_path = Panel {
+        title: "Flare: height over distance".into(),
+        x_label: "x_rwy [m]".into(),
+        y_label: "height above runway [m]".into(),
+        ..Panel::default()
+    };
+    let mut flare = d.panel(
+        "Flare: radio altitude and sink rate",
         "[m], [m/s]",
         &[
             ("radio.alt", "radio altitude", 1.0, Line::Solid),
             ("nav.vd", "sink rate (down +)", 1.0, Line::Solid),
         ],
     );
+    match window {
+        Some((t0, t1)) => {
+            let time = d.series.time.clone();
+            let keep = |c: &mut Curve| {
+                let (x, y): (Vec<f64>, Vec<f64>) =
+                    c.x.iter()
+                        .zip(&c.y)
+                        .zip(&time)
+                        .filter(|(_, t)| (t0..=t1).contains(*t))
+                        .map(|((x, y), _)| (*x, *y))
+                        .unzip();
+                c.x = x;
+                c.y = y;
+            };
+            flare.curves.iter_mut().for_each(keep);
+            if let Some(mut c) = height {
+                keep(&mut c);
+                flare_path.curves.push(c);
+            }
+            flare.title = format!("{} ({t0:.0} … {t1:.0} s)", flare.title);
+        }
+        None => d
+            .notes
+            .push("no radio altitude below 30 m: flare panels show the whole run".into()),
+    }
     let mut lateral = Panel {
         title: "Lateral track".into(),
         x_label: "x_rwy [m]".into(),
@@ -734,11 +781,20 @@ fn autoland(d: &mut Data, name: &str) -> Vec<Figure> {
             ("ils.gs_dev", "glide slope", DEG, Line::Solid),
         ],
     );
+    let speed = d.panel(
+        "Speed",
+        "[kt]",
+        &[
+            ("fms.v_cmd", "commanded", KT, Line::Dashed),
+            ("air.cas", "CAS", KT, Line::Solid),
+            ("nav.gs", "ground speed", KT, Line::Thin),
+        ],
+    );
     vec![figure(
         name,
         format!("{name}: autoland"),
         2,
-        vec![glide, flare, lateral, ils],
+        vec![glide, flare_path, flare, lateral, ils, speed],
     )]
 }
 

@@ -7,7 +7,10 @@ use std::process::Command;
 
 /// Make sure valgrind is there (Debian package `valgrind`; installed with apt when missing).
 fn ensure_valgrind() -> Result<(), String> {
-    let have = Command::new("valgrind").arg("--version").output().is_ok_and(|o| o.status.success());
+    let have = Command::new("valgrind")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
     if have {
         return Ok(());
     }
@@ -17,7 +20,11 @@ fn ensure_valgrind() -> Result<(), String> {
         .env("DEBIAN_FRONTEND", "noninteractive")
         .status()
         .is_ok_and(|s| s.success());
-    if ok { Ok(()) } else { Err("valgrind is not installed and `apt-get install valgrind` failed".into()) }
+    if ok {
+        Ok(())
+    } else {
+        Err("valgrind is not installed and `apt-get install valgrind` failed".into())
+    }
 }
 
 /// Run the soak driver under memcheck for every packaged FMU.
@@ -26,7 +33,15 @@ pub fn memcheck(count: usize, seconds: f64) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let st = Command::new(cargo)
         .current_dir(root())
-        .args(["build", "--release", "--quiet", "-p", "tests", "--bin", "fmu-soak"])
+        .args([
+            "build",
+            "--release",
+            "--quiet",
+            "-p",
+            "tests",
+            "--bin",
+            "fmu-soak",
+        ])
         .status()
         .map_err(|e| e.to_string())?;
     if !st.success() {
@@ -41,14 +56,24 @@ pub fn memcheck(count: usize, seconds: f64) -> Result<(), String> {
     fmus.sort();
     for fmu in fmus {
         let out = Command::new("valgrind")
-            .args(["--leak-check=full", "--show-leak-kinds=definite,indirect", "--errors-for-leak-kinds=definite,indirect", "--error-exitcode=99", "-q"])
+            .args([
+                "--leak-check=full",
+                "--show-leak-kinds=definite,indirect",
+                "--errors-for-leak-kinds=definite,indirect",
+                "--error-exitcode=99",
+                "-q",
+            ])
             .arg(&driver)
             .arg(&fmu)
             .arg(count.to_string())
             .arg(seconds.to_string())
             .output()
             .map_err(|e| format!("valgrind: {e} (install the Debian package valgrind)"))?;
-        let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
         if !out.status.success() {
             return Err(format!("memcheck failed for {}:\n{text}", fmu.display()));
         }

@@ -139,17 +139,26 @@ impl Ellipsoid {
     /// cos λ = X/p. Within 10⁻³ rad of the axis the latitude iteration of the
     /// original form is used.
     pub fn ecef_to_geodetic_trig(&self, r: Vec3) -> (Geodetic, [f64; 4]) {
+        self.ecef_to_geodetic_trig_lon(r, true)
+    }
+
+    /// [`Ellipsoid::ecef_to_geodetic_trig`]; without `with_lon` the longitude itself
+    /// (an `atan2`) is not computed off the polar axis and returned as 0 (sin λ and
+    /// cos λ are).
+    pub fn ecef_to_geodetic_trig_lon(&self, r: Vec3, with_lon: bool) -> (Geodetic, [f64; 4]) {
         let e2 = self.e2();
         let a = self.a;
         let b = self.b();
         let p = (r.x * r.x + r.y * r.y).sqrt();
-        if !(p > 1e-3 * r.z.abs()) || !p.is_finite() {
+        // NaN compares false: such points take the axis path too.
+        let off_axis = p > 1e-3 * r.z.abs() && p.is_finite();
+        if !off_axis {
             let g = self.ecef_to_geodetic_axis(r);
             let (sp, cp) = g.lat.sin_cos();
             let (sl, cl) = g.lon.sin_cos();
             return (g, [sp, cp, sl, cl]);
         }
-        let lon = r.y.atan2(r.x);
+        let lon = if with_lon { r.y.atan2(r.x) } else { 0.0 };
         let (sl, cl) = (r.y / p, r.x / p);
         let (u, v) = (a * r.z, b * p);
         let w = (u * u + v * v).sqrt();

@@ -416,7 +416,7 @@ fn surface(cx: &Ctx<'_>, t: &str, r: RawSurface) -> Result<SurfaceConfig, Config
             return Err(cx.err(t, key, format!("must be a finite number, got {v}")));
         }
     }
-    if !(r.min < r.max) {
+    if r.min >= r.max {
         return Err(cx.err(
             t,
             "max",
@@ -508,10 +508,10 @@ fn surface(cx: &Ctx<'_>, t: &str, r: RawSurface) -> Result<SurfaceConfig, Config
                     return Err(cx.err(&tt, key, format!("must be a finite number, got {v}")));
                 }
             }
-            if !(st.stop_up < 0.0) {
+            if st.stop_up >= 0.0 {
                 return Err(cx.err(&tt, "stop_up", "stops must satisfy stop_up < 0 < stop_down"));
             }
-            if !(st.stop_down > 0.0) {
+            if st.stop_down <= 0.0 {
                 return Err(cx.err(&tt, "stop_down", "stops must satisfy stop_up < 0 < stop_down"));
             }
             if !(st.stop_up <= r.min && r.max <= st.stop_down) {

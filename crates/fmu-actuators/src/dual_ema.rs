@@ -8,8 +8,8 @@
 //! advanced with the same forces, so the action and reaction match.
 #![forbid(unsafe_code)]
 
-use crate::ema::{Ema, EmaParams};
-use crate::flexible_aileron::{FlexibleAileron, HingeParams, StructureParams};
+use crate::ema::{Ema, EmaParams, EmaStepConsts};
+use crate::flexible_aileron::{FlexibleAileron, HingeLoad, HingeParams, StructureParams};
 use crate::force_fight::{ForceFightParams, Lane2Modifier};
 
 /// Parameters of a dual-EMA surface.
@@ -73,6 +73,16 @@ snapshot::impl_snapshot!(FlexOutputs {
     station_rate,
     effective_deflection
 });
+
+/// Constants of the dual-EMA sub-steps of one communication step.
+#[derive(Debug, Clone, Copy)]
+struct SubstepConsts {
+    ema: EmaStepConsts,
+    hinge: HingeLoad,
+    /// Nut positions of the up and down stops r·sin δ_stop, m.
+    x_up: f64,
+    x_down: f64,
+}
 
 /// A dual-EMA flexible surface: parameters and state.
 #[derive(Debug, Clone, PartialEq)]
@@ -194,6 +204,69 @@ impl DualEmaSurface {
             qbar,
             mach,
             h,
+        );
+    }
+
+    /// Advance `n` sub-steps of `h` from the time `t0` (s), the command ramping
+    /// linearly from `cmd0` to `cmd1` (rad; sub-step k uses
+    /// cmd0 + (cmd1 − cmd0)·(k + 1)/n). Equivalent to `n` calls of
+    /// [`DualEmaSurface::step`] (bit-identical) with everything that depends
+    /// only on the parameters, h, q̄ and Mach computed once.
+    #[allow(clippy::too_many_arguments)]
+    pub fn advance(
+        &mut self,
+        cmd0: f64,
+        cmd1: f64,
+        qbar: f64,
+        mach: f64,
+        t0: f64,
+        ff: &ForceFightParams,
+        h: f64,
+        n: u64,
+    ) {
+        let p = self.params;
+        let k = SubstepConsts {
+            ema: EmaStepConsts::new(&p.ema, h),
+            hinge: p.hinge.load(qbar, mach),
+            x_up: p.structure.arm * p.structure.stop_up.sin(),
+            x_down: p.structure.arm * p.structure.stop_down.sin(),
+        };
+        for j in 0..n {
+            let t = t0 + j as f64 * h;
+            let frac = (j + 1) as f64 / n as f64;
+            let c = cmd0 + (cmd1 - cmd0) * frac;
+            self.substep(c, t, ff, &k);
+        }
+    }
+
+    #[inline]
+    fn substep(&mut self, cmd: f64, t: f64, ff: &ForceFightParams, k: &SubstepConsts) {
+        let r = self.params.structure.arm;
+        let xc = self.nut_command(cmd);
+        let c2 = self
+            .lane2
+            .command(ff, t, xc, self.ema[1].position(), k.x_up, k.x_down);
+        if c2.jam && !self.ema[1].is_jammed() {
+            self.ema[1].jam();
+        }
+        // Lever geometry: one sin/cos per station, the cosine reused for the
+        // rod moment of the surface step (same δ: the surface moves after).
+        let mut cos_delta = [0.0; 2];
+        for (i, cos) in cos_delta.iter_mut().enumerate() {
+            let (sd, cd) = self.surface.delta[i].sin_cos();
+            *cos = cd;
+            let (xa, va) = (r * sd, r * cd * self.surface.rate[i]);
+            self.force[i] = self.ema[i].rod_force_with(xa, va, k.ema.rho);
+        }
+        self.ema[0].step_with(xc, self.force[0], &k.ema);
+        self.ema[1].step_with(c2.x_cmd, self.force[1], &k.ema);
+        self.surface.step_with(
+            &self.params.structure,
+            &self.params.hinge,
+            &k.hinge,
+            self.force,
+            cos_delta,
+            k.ema.h,
         );
     }
 

@@ -93,6 +93,43 @@ snapshot::impl_snapshot!(EmaController {
     current_int
 });
 
+/// Quantities of an EMA sub-step that depend only on the parameters and the
+/// sub-step `h` (computed once per communication step, not per sub-step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EmaStepConsts {
+    /// Sub-step h, s.
+    pub h: f64,
+    /// Transmission ratio ρ, m/rad.
+    pub rho: f64,
+    /// Motor speed limit v_max/ρ, rad/s.
+    pub w_max: f64,
+    /// Rotor + gear inertia, kg·m².
+    pub inertia: f64,
+    /// Load-proportional friction coefficient when driving, 1/η_d − 1.
+    pub mu_drive: f64,
+    /// Load-proportional friction coefficient when back-driven, 1 − η_b.
+    pub mu_back: f64,
+    /// Electrical decay factor exp(−R·h/L).
+    pub decay: f64,
+}
+
+impl EmaStepConsts {
+    /// The constants of `p` for the sub-step `h` (the same expressions as the
+    /// per-call versions, so results are bit-identical).
+    pub fn new(p: &EmaParams, h: f64) -> Self {
+        let rho = p.screw.ratio();
+        Self {
+            h,
+            rho,
+            w_max: p.controller.max_speed / rho,
+            inertia: p.inertia(),
+            mu_drive: 1.0 / p.screw.efficiency - 1.0,
+            mu_back: 1.0 - p.screw.backdrive_efficiency,
+            decay: p.motor.decay(h),
+        }
+    }
+}
+
 /// One EMA: parameters and run-time state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ema {
@@ -200,19 +237,33 @@ impl Ema {
     /// Rod force (N, compression positive) for the attachment displacement
     /// `x_att` (m) and speed `v_att` (m/s).
     pub fn rod_force(&self, x_att: f64, v_att: f64) -> f64 {
+        self.rod_force_with(x_att, v_att, self.params.screw.ratio())
+    }
+
+    /// [`Ema::rod_force`] with the transmission ratio `rho` precomputed.
+    #[inline]
+    pub fn rod_force_with(&self, x_att: f64, v_att: f64, rho: f64) -> f64 {
         let r = &self.params.rod;
-        r.stiffness * (self.x - x_att) + r.damping * (self.speed() - v_att)
+        r.stiffness * (self.x - x_att) + r.damping * (rho * self.omega - v_att)
     }
 
     /// Cascaded controller: terminal voltage (V) for the nut command `x_cmd`
     /// (m); updates the integrators over `h`.
     pub fn control(&mut self, x_cmd: f64, h: f64) -> f64 {
+        let k = EmaStepConsts::new(&self.params, h);
+        self.control_with(x_cmd, &k)
+    }
+
+    /// [`Ema::control`] with the sub-step constants precomputed.
+    #[inline]
+    pub fn control_with(&mut self, x_cmd: f64, k: &EmaStepConsts) -> f64 {
+        let h = k.h;
         let p = &self.params;
         let c = &p.controller;
         let m = &p.motor;
-        let rho = p.screw.ratio();
+        let rho = k.rho;
         // Position loop.
-        let w_max = c.max_speed / rho;
+        let w_max = k.w_max;
         let w_cmd = (c.position_gain * (x_cmd - self.x) / rho).clamp(-w_max, w_max);
         // Speed loop with conditional integration.
         let e_w = w_cmd - self.omega;
@@ -244,21 +295,39 @@ impl Ema {
     /// the step ends in sticking; a sticking rotor breaks away only when the
     /// net torque exceeds the friction capacity.
     pub fn plant_step(&mut self, u: f64, force: f64, h: f64) {
-        let p = self.params;
+        let k = EmaStepConsts::new(&self.params, h);
+        self.plant_step_with(u, force, &k);
+    }
+
+    /// [`Ema::plant_step`] with the sub-step constants precomputed
+    /// (bit-identical: the same expressions, evaluated once per step size).
+    #[inline]
+    pub fn plant_step_with(&mut self, u: f64, force: f64, k: &EmaStepConsts) {
+        let h = k.h;
+        let p = &self.params;
         let u = u.clamp(-p.motor.voltage_limit, p.motor.voltage_limit);
         self.voltage = u;
-        self.motor.step(&p.motor, u, self.omega, h);
+        self.motor.step_with_decay(&p.motor, u, self.omega, k.decay);
         if self.jammed {
             self.omega = 0.0;
             return;
         }
-        let rho = p.screw.ratio();
+        let rho = k.rho;
         let t_load = rho * force;
         let t_net = self.motor.torque(&p.motor) - t_load - p.motor.viscous_friction * self.omega;
-        let j = p.inertia();
+        let j = k.inertia;
+        // Friction capacity as `BallScrewParams::friction_capacity`, μ precomputed.
+        let capacity = |dir: f64| {
+            let mu = if dir * t_load > 0.0 {
+                k.mu_drive
+            } else {
+                k.mu_back
+            };
+            mu * t_load.abs() + p.screw.coulomb_torque
+        };
         if self.sticking || self.omega == 0.0 {
             let dir = t_net.signum();
-            let cap = p.screw.friction_capacity(t_load, dir);
+            let cap = capacity(dir);
             if t_net.abs() <= cap {
                 self.omega = 0.0;
                 self.sticking = true;
@@ -268,7 +337,7 @@ impl Ema {
             self.omega = h * (t_net - dir * cap) / j;
         } else {
             let dir = self.omega.signum();
-            let cap = p.screw.friction_capacity(t_load, dir);
+            let cap = capacity(dir);
             let w_new = self.omega + h * (t_net - dir * cap) / j;
             if w_new * self.omega <= 0.0 {
                 self.omega = 0.0;
@@ -282,8 +351,15 @@ impl Ema {
 
     /// Controller and plant over `h`: nut command `x_cmd` (m), rod force `force` (N).
     pub fn step(&mut self, x_cmd: f64, force: f64, h: f64) {
-        let u = self.control(x_cmd, h);
-        self.plant_step(u, force, h);
+        let k = EmaStepConsts::new(&self.params, h);
+        self.step_with(x_cmd, force, &k);
+    }
+
+    /// [`Ema::step`] with the sub-step constants precomputed.
+    #[inline]
+    pub fn step_with(&mut self, x_cmd: f64, force: f64, k: &EmaStepConsts) {
+        let u = self.control_with(x_cmd, k);
+        self.plant_step_with(u, force, k);
     }
 }
 

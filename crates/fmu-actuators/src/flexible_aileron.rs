@@ -70,6 +70,37 @@ impl HingeParams {
     }
 }
 
+/// The hinge-moment factors of one communication step (q̄ and Mach held):
+/// s_i·q̄·S·c per station and the Prandtl–Glauert factor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HingeLoad {
+    /// s_i·q̄·S·c, N·m.
+    pub scale: [f64; 2],
+    /// 1/√(1 − M²), M clamped to 0.95.
+    pub pg: f64,
+}
+
+impl HingeParams {
+    /// The factors of [`HingeParams::moment`] at `qbar` (Pa) and `mach`.
+    pub fn load(&self, qbar: f64, mach: f64) -> HingeLoad {
+        let m = mach.abs().min(0.95);
+        let pg = 1.0 / (1.0 - m * m).sqrt();
+        HingeLoad {
+            scale: [
+                self.share[0] * qbar * self.area * self.chord,
+                self.share[1] * qbar * self.area * self.chord,
+            ],
+            pg,
+        }
+    }
+
+    /// [`HingeParams::moment`] from precomputed factors (bit-identical).
+    #[inline]
+    pub fn moment_with(&self, i: usize, load: &HingeLoad, delta: f64) -> f64 {
+        load.scale[i] * (self.ch0 + self.ch_delta * delta) * load.pg
+    }
+}
+
 impl StructureParams {
     /// Stop moment (N·m) at the deflection `d` and rate `r`.
     pub fn stop_moment(&self, d: f64, r: f64) -> f64 {
@@ -122,6 +153,35 @@ impl FlexibleAileron {
         let mt = if i == 0 { -mt } else { mt };
         p.arm * d.cos() * force + hinge.moment(i, qbar, mach, d) + mt - p.hinge_damping * r
             + p.stop_moment(d, r)
+    }
+
+    /// [`FlexibleAileron::step`] with the hinge factors `load` and the
+    /// cosines of the station deflections `cos_delta` precomputed
+    /// (bit-identical to `step`).
+    #[inline]
+    pub fn step_with(
+        &mut self,
+        p: &StructureParams,
+        hinge: &HingeParams,
+        load: &HingeLoad,
+        force: [f64; 2],
+        cos_delta: [f64; 2],
+        h: f64,
+    ) {
+        let mt = self.twist_moment(p);
+        let m = |i: usize, mt: f64| {
+            let d = self.delta[i];
+            let r = self.rate[i];
+            p.arm * cos_delta[i] * force[i] + hinge.moment_with(i, load, d) + mt
+                - p.hinge_damping * r
+                + p.stop_moment(d, r)
+        };
+        let m0 = m(0, -mt);
+        let m1 = m(1, mt);
+        self.rate[0] += h * m0 / p.station_inertia[0];
+        self.rate[1] += h * m1 / p.station_inertia[1];
+        self.delta[0] += h * self.rate[0];
+        self.delta[1] += h * self.rate[1];
     }
 
     /// Advance by `h` (semi-implicit Euler) under the rod forces `force` (N).

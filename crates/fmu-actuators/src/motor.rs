@@ -34,6 +34,11 @@ pub struct MotorParams {
 }
 
 impl MotorParams {
+    /// Decay factor of the electrical step exp(−R·h/L) over `h` seconds.
+    pub fn decay(&self, h: f64) -> f64 {
+        (-self.resistance * h / self.inductance).exp()
+    }
+
     /// Steady no-load speed at the voltage `u` (rad/s): from K_t·i = b·ω and
     /// u = R·i + K_e·ω, ω = K_t·u/(K_t·K_e + R·b).
     pub fn no_load_speed(&self, u: f64) -> f64 {
@@ -55,8 +60,14 @@ impl Motor {
     /// Advance the current by `h` with the terminal voltage `u` (V) and the
     /// rotor speed `omega` (rad/s) held over the step (exact solution).
     pub fn step(&mut self, p: &MotorParams, u: f64, omega: f64, h: f64) {
+        self.step_with_decay(p, u, omega, p.decay(h));
+    }
+
+    /// [`Motor::step`] with the decay factor `a` = exp(−R·h/L) of the step
+    /// precomputed ([`MotorParams::decay`]); bit-identical to `step`.
+    #[inline]
+    pub fn step_with_decay(&mut self, p: &MotorParams, u: f64, omega: f64, a: f64) {
         let i_ss = (u - p.back_emf_constant * omega) / p.resistance;
-        let a = (-p.resistance * h / p.inductance).exp();
         self.current = i_ss + (self.current - i_ss) * a;
     }
 

@@ -14,6 +14,9 @@
 //!   the sub-steps the [`crate::ActuatorSystem`] uses (≤ 25 µs ≪ 1/ω_n).
 #![forbid(unsafe_code)]
 
+/// Largest sub-step of a second-order filter in [`SurfaceActuator::advance`], s.
+pub const SECOND_ORDER_MAX_SUBSTEP: f64 = 1e-3;
+
 /// Dynamics of a filter actuator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FilterOrder {
@@ -86,6 +89,40 @@ impl SurfaceActuator {
     /// Rate, rad/s.
     pub fn rate(&self) -> f64 {
         self.v
+    }
+
+    /// Advance by a whole communication step `dt` (s) with the command `cmd`
+    /// (rad) held, with the coarsest sub-division that keeps the model's
+    /// accuracy (the [`crate::ActuatorSystem`] calls this once per
+    /// communication step, not at the EMA sub-step):
+    ///
+    /// * first order: one [`SurfaceActuator::step`] of `dt` — the piecewise
+    ///   solution (constant-rate segment, exponential tail) is exact for a held
+    ///   command over any interval, so sub-dividing would only add rounding
+    ///   (and one `exp` per sub-step);
+    /// * second order: sub-steps h = dt/⌈dt/h_f⌉ ≤ h_f = 1 ms. The linear part
+    ///   is exact for any h (transition matrix cached per h, so `exp` and
+    ///   `sin`/`cos` run only when h changes); h only sets how promptly the rate
+    ///   limit is engaged and released (checked at the end of each sub-step).
+    ///   Inside the limit the step is exact (v = ±R, x moves at R); an entry or
+    ///   exit between sub-step ends is caught at most h late, an error of the
+    ///   order ½·|ẍ|·h² per event (ω_n·h = 0.025 for the data file's
+    ///   25 rad/s, ≈ 1e-6 rad for a rate-limited step), far inside the
+    ///   verification tolerances (rate within 1 %, small step 1e-6 of travel:
+    ///   linear, hence exact).
+    pub fn advance(&mut self, cmd: f64, dt: f64) {
+        match self.params.order {
+            FilterOrder::First { .. } => self.step(cmd, dt),
+            FilterOrder::Second { .. } => {
+                let n = ((dt / SECOND_ORDER_MAX_SUBSTEP) * (1.0 - 1e-12))
+                    .ceil()
+                    .max(1.0);
+                let h = dt / n;
+                for _ in 0..n as u64 {
+                    self.step(cmd, h);
+                }
+            }
+        }
     }
 
     /// Advance by `h` seconds with the command `cmd` (rad) held over the step.

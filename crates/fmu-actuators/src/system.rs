@@ -241,18 +241,24 @@ impl ActuatorSystem {
         let n = ((dt / self.max_substep) * (1.0 - 1e-12)).ceil().max(1.0);
         let h = dt / n;
         let n = n as u64;
-        let ff = self.force_fight;
-        for k in 0..n {
-            let t = self.time + k as f64 * h;
-            let frac = (k + 1) as f64 / n as f64;
-            for (i, s) in self.surfaces.iter_mut().enumerate() {
-                match s {
-                    SurfaceModel::Filter(a) => a.step(inputs.cmd[i], h),
-                    SurfaceModel::DualEma(d) => {
-                        let c = self.prev_cmd[i] + (inputs.cmd[i] - self.prev_cmd[i]) * frac;
-                        d.step(c, inputs.qbar, inputs.mach, t, &ff, h)
-                    }
-                }
+        // The surfaces do not interact: each one runs its own sub-steps over
+        // the communication step (the same sequence as interleaving them).
+        // Filter surfaces are exact for a held command and step at their own
+        // coarse step (`SurfaceActuator::advance`); only the dual-EMA surfaces
+        // use the sub-step h ≤ h_max.
+        for (i, s) in self.surfaces.iter_mut().enumerate() {
+            match s {
+                SurfaceModel::Filter(a) => a.advance(inputs.cmd[i], dt),
+                SurfaceModel::DualEma(d) => d.advance(
+                    self.prev_cmd[i],
+                    inputs.cmd[i],
+                    inputs.qbar,
+                    inputs.mach,
+                    self.time,
+                    &self.force_fight,
+                    h,
+                    n,
+                ),
             }
         }
         self.prev_cmd = inputs.cmd;

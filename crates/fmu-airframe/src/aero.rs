@@ -237,10 +237,17 @@ impl Term {
                 self.table.eval(&args[..inputs.len()])
             }
         };
-        for m in &self.multiply {
-            y *= v[*m as usize];
+        match *self.multiply.as_slice() {
+            [] => y,
+            [a] => y * v[a as usize],
+            [a, b] => y * v[a as usize] * v[b as usize],
+            ref ms => {
+                for m in ms {
+                    y *= v[*m as usize];
+                }
+                y
+            }
         }
-        y
     }
 }
 

@@ -302,16 +302,23 @@ pub fn air_data(eom: &Eom, s: &RigidBodyState, wind_ned: Vec3, delta_isa: f64) -
     air_data_with(eom, s, wind_ned, delta_isa, true)
 }
 
-/// [`air_data`]; `cas` is left 0 unless `with_cas` (it costs two `powf`).
+/// [`air_data`]; unless `full`, `cas` is left 0 (it costs two `powf`) and `pos.lon`
+/// NaN (an `atan2`): what an RK4 stage's loads do not read.
 #[inline]
 fn air_data_with(
     eom: &Eom,
     s: &RigidBodyState,
     wind_ned: Vec3,
     delta_isa: f64,
-    with_cas: bool,
+    full: bool,
 ) -> AirData {
-    let (pos, trig) = eom.earth.ellipsoid().ecef_to_geodetic_trig(s.pos_ecef);
+    let (mut pos, trig) = eom
+        .earth
+        .ellipsoid()
+        .ecef_to_geodetic_trig_lon(s.pos_ecef, full);
+    if !full {
+        pos.lon = f64::NAN;
+    }
     let c_ne = environment::wgs84::dcm_ecef_to_ned_trig(trig);
     let c_bn = c_ne.mul_mat(&s.q_eb.to_dcm()).transpose();
     let v_air = s.vel_body - c_bn.mul_vec(wind_ned);
@@ -333,7 +340,7 @@ fn air_data_with(
         beta,
         mach,
         qbar: 0.5 * atm.rho * tas * tas,
-        cas: if with_cas {
+        cas: if full {
             atmosphere::cas_from_mach(mach, atm.p)
         } else {
             0.0
@@ -382,14 +389,15 @@ fn compute_loads(
     m: &MassProps,
     held: Option<&[f64]>,
 ) -> LoadBreakdown {
-    // Only the Bartel & Young lapse reads the calibrated airspeed.
+    // Only the Bartel & Young lapse reads the calibrated airspeed; nothing here the
+    // longitude.
     let ad = af.cached_air(s).unwrap_or_else(|| {
-        let with_cas = af
+        let full = af
             .aircraft
             .engines
             .iter()
             .any(|e| !matches!(e.lapse, crate::engine::Lapse::Mattingly { .. }));
-        air_data_with(&af.eom, s, af.wind_ned, af.delta_isa, with_cas)
+        air_data_with(&af.eom, s, af.wind_ned, af.delta_isa, full)
     });
     let rates = if af.damping_uses_inertial_rates {
         s.omega_bi
@@ -441,7 +449,13 @@ fn compute_loads(
     };
     let mut tf = Vec3::ZERO;
     let mut tm = Vec3::ZERO;
-    for (i, (e, st)) in af.aircraft.engines.iter().zip(&af.state.engines).enumerate() {
+    for (i, (e, st)) in af
+        .aircraft
+        .engines
+        .iter()
+        .zip(&af.state.engines)
+        .enumerate()
+    {
         let fraction = match held {
             Some(f) => f[i],
             None => e.thrust_fraction(st.n1),

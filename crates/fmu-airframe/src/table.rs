@@ -153,10 +153,11 @@ impl Table {
         // step to the next). Exactly what the search below returns for such an `x`;
         // NaN and the edges fail the test and take the full path.
         let i = self.bracket[a];
-        if let (Some(&lo), Some(&hi)) = (axis.get(i), axis.get(i + 1)) {
-            if lo <= x && x < hi {
-                return (i, (x - lo) / (hi - lo));
-            }
+        if let (Some(&lo), Some(&hi)) = (axis.get(i), axis.get(i + 1))
+            && lo <= x
+            && x < hi
+        {
+            return (i, (x - lo) / (hi - lo));
         }
         self.locate_search(a, x)
     }

@@ -104,7 +104,12 @@ fn doublet_at_20_ms_matches_1_ms_reference() {
     // first order in the step (×4.7 from 5 ms): it comes from what is held over a
     // step (the α̇ estimate, N1), not from RK4's fourth-order truncation.
     for i in 0..3 {
-        assert!(e20[i] < 3e-3 * size[i], "channel {i}: {} vs {}", e20[i], size[i]);
+        assert!(
+            e20[i] < 3e-3 * size[i],
+            "channel {i}: {} vs {}",
+            e20[i],
+            size[i]
+        );
     }
     assert!(e20[3] < 0.01, "height {} m", e20[3]);
     assert!(e20[4] < 1e-3, "TAS {} m/s", e20[4]);

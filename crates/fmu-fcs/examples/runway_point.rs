@@ -3,8 +3,8 @@
 //! `cargo run -p fmu-fcs --example runway_point -- <thr lat deg> <thr lon deg> <elev m>
 //! <heading deg> <x m> <y m> <z m>` (x along the landing direction from the threshold,
 //! y right, z down).
-use environment::runway::Runway;
 use environment::Vec3;
+use environment::runway::Runway;
 
 fn main() {
     let a: Vec<f64> = std::env::args()

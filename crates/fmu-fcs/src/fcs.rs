@@ -210,6 +210,9 @@ pub struct FcsParams {
     pub turn_time: f64,
     /// Mode CourseChange: course change (rad, positive to the right).
     pub turn_angle: f64,
+    /// Taxi in after the landing as planned (the mission's last Taxi segment); false: stop
+    /// on the runway after the landing roll and finish there.
+    pub taxi_in: bool,
 }
 
 impl Default for FcsParams {
@@ -227,6 +230,7 @@ impl Default for FcsParams {
             flap_landing: 35.0 * DEG,
             turn_time: 50.0,
             turn_angle: 45.0 * DEG,
+            taxi_in: true,
         }
     }
 }
@@ -527,7 +531,8 @@ impl Fcs {
                 st.taxi.thr.reset(0.0);
             }
             FlightState::TA => {
-                let v_c = if st.sm.landed && t_ref >= traj.end_time - 1e-6 {
+                let v_c = if st.sm.landed && (t_ref >= traj.end_time - 1e-6 || !self.params.taxi_in)
+                {
                     0.0
                 } else {
                     rf.v.min(15.0)

@@ -173,6 +173,7 @@ impl FlightControl {
             phi_max: r(vr::PHI_MAX),
             turn_time: r(vr::TURN_TIME),
             turn_angle: r(vr::TURN_ANGLE),
+            taxi_in: v.boolean[vr::TAXI_IN as usize],
             ..FcsParams::default()
         };
         if p.v2 < p.vr {

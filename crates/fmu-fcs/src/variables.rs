@@ -163,6 +163,8 @@ pub mod vr {
     pub const WOW: u32 = 3;
     /// `stop_when_finished`.
     pub const STOP_WHEN_FINISHED: u32 = 4;
+    /// `taxi_in`.
+    pub const TAXI_IN: u32 = 5;
 
     // ---- String ---------------------------------------------------------------------
     /// `mission`.
@@ -663,4 +665,8 @@ pub const VARIABLES: &[VarSpec] = &[
         .parameter()
         .start_bool(true)
         .describe("End the simulation (fmi2Terminated) when fms.finished becomes true"),
+    VarSpec::boolean("taxi_in", vr::TAXI_IN)
+        .parameter()
+        .start_bool(true)
+        .describe("Taxi in after the landing as planned; false: stop on the runway after the landing roll"),
 ];

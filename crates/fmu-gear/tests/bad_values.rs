@@ -37,8 +37,16 @@ fn every_number_replaced_by_nan_or_inf_is_refused_with_its_line() {
             }
         }
     }
-    println!("{cases} cases, {} numbers, ±1e300 refused in {refused_huge} cases", fields.len());
-    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+    println!(
+        "{cases} cases, {} numbers, ±1e300 refused in {refused_huge} cases",
+        fields.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "{} failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 /// Byte ranges and 1-based lines of every number written as a value in `text`
@@ -64,7 +72,8 @@ fn numeric_fields(text: &str) -> Vec<(usize, std::ops::Range<usize>)> {
                     start = None;
                     continue;
                 }
-                let part_of_number = ch.is_ascii_alphanumeric() || matches!(ch, '.' | '-' | '+' | '_');
+                let part_of_number =
+                    ch.is_ascii_alphanumeric() || matches!(ch, '.' | '-' | '+' | '_');
                 match (start, part_of_number) {
                     (None, true) => start = Some(j),
                     (Some(s), false) => {
@@ -93,7 +102,12 @@ fn push_number(
 ) {
     let tok = body[s..e].replace('_', "");
     // Numbers only, not booleans, words or strings.
-    if tok.parse::<f64>().is_ok() && tok.chars().next().is_some_and(|c| c.is_ascii_digit() || c == '-' || c == '+' || c == '.') {
+    if tok.parse::<f64>().is_ok()
+        && tok
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_digit() || c == '-' || c == '+' || c == '.')
+    {
         out.push((line, offset + s..offset + e));
     }
 }

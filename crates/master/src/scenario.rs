@@ -549,7 +549,12 @@ impl Scenario {
         // Every source: its lines, and its directory for relative FMU paths.
         let mut srcs: Vec<(&Lines<'_>, PathBuf)> = inc_lines
             .iter()
-            .map(|l| (l, l.file.parent().map(Path::to_path_buf).unwrap_or_default()))
+            .map(|l| {
+                (
+                    l,
+                    l.file.parent().map(Path::to_path_buf).unwrap_or_default(),
+                )
+            })
             .collect();
         srcs.push((&lines, base_dir.clone()));
         let main_src = srcs.len() - 1;
@@ -715,10 +720,9 @@ impl Scenario {
             check_instance(&r, &location)?;
             Ok(Located { value: r, location })
         };
-        let var_ref =
-            |s: &Spanned<String>, field: String| -> Result<Located<VarRef>, Error> {
-                var_ref_in(&lines, s, field)
-            };
+        let var_ref = |s: &Spanned<String>, field: String| -> Result<Located<VarRef>, Error> {
+            var_ref_in(&lines, s, field)
+        };
         let condition = |s: &Spanned<String>, field: String| -> Result<Located<Condition>, Error> {
             let location = lines.at(s.span(), field);
             let c = Condition::parse(s.get_ref()).map_err(|e| {
@@ -785,50 +789,48 @@ impl Scenario {
                 }
             },
         };
-        let parse_order = |list: &(usize, Vec<Spanned<String>>),
-                           key: &str|
-         -> Result<Vec<usize>, Error> {
-            let (si, list) = list;
-            let l = srcs[*si].0;
-            let mut order = Vec::new();
-            for (i, n) in list.iter().enumerate() {
-                let location = l.at(n.span(), format!("{key}[{i}]"));
-                let Some(idx) = names.iter().position(|x| x == n.get_ref()) else {
-                    return Err(Error::UnknownInstance {
-                        name: n.get_ref().clone(),
-                        known: names.clone(),
-                        location: Some(location),
-                    });
-                };
-                if order.contains(&idx) {
+        let parse_order =
+            |list: &(usize, Vec<Spanned<String>>), key: &str| -> Result<Vec<usize>, Error> {
+                let (si, list) = list;
+                let l = srcs[*si].0;
+                let mut order = Vec::new();
+                for (i, n) in list.iter().enumerate() {
+                    let location = l.at(n.span(), format!("{key}[{i}]"));
+                    let Some(idx) = names.iter().position(|x| x == n.get_ref()) else {
+                        return Err(Error::UnknownInstance {
+                            name: n.get_ref().clone(),
+                            known: names.clone(),
+                            location: Some(location),
+                        });
+                    };
+                    if order.contains(&idx) {
+                        return Err(scenario_err(
+                            location,
+                            format!("\"{}\" appears twice in {key}", n.get_ref()),
+                        ));
+                    }
+                    order.push(idx);
+                }
+                if order.len() != fmus.len() {
+                    let missing: Vec<&str> = names
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| !order.contains(i))
+                        .map(|(_, n)| n.as_str())
+                        .collect();
+                    let at = list
+                        .first()
+                        .map_or_else(|| whole.with_field(key), |n| l.at(n.span(), key.to_owned()));
                     return Err(scenario_err(
-                        location,
-                        format!("\"{}\" appears twice in {key}", n.get_ref()),
+                        at,
+                        format!(
+                            "{key} must list every instance; missing: {}",
+                            missing.join(", ")
+                        ),
                     ));
                 }
-                order.push(idx);
-            }
-            if order.len() != fmus.len() {
-                let missing: Vec<&str> = names
-                    .iter()
-                    .enumerate()
-                    .filter(|(i, _)| !order.contains(i))
-                    .map(|(_, n)| n.as_str())
-                    .collect();
-                let at = list.first().map_or_else(
-                    || whole.with_field(key),
-                    |n| l.at(n.span(), key.to_owned()),
-                );
-                return Err(scenario_err(
-                    at,
-                    format!(
-                        "{key} must list every instance; missing: {}",
-                        missing.join(", ")
-                    ),
-                ));
-            }
-            Ok(order)
-        };
+                Ok(order)
+            };
         let order = match &raw_order {
             None => (0..fmus.len()).collect(),
             Some(list) => parse_order(list, "order")?,

@@ -41,14 +41,24 @@ fn every_number_replaced_by_nan_or_inf_is_refused_with_its_line() {
                             ));
                         }
                     }
-                    Err(e) => failures.push(format!("{name}:{line} = {bad}: not a scenario error: {e}")),
+                    Err(e) => {
+                        failures.push(format!("{name}:{line} = {bad}: not a scenario error: {e}"))
+                    }
                     Ok(_) => failures.push(format!("{name}:{line} = {bad}: accepted")),
                 }
             }
         }
     }
-    println!("{cases} cases, {numbers} numbers in {} scenarios", files.len());
-    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.join("\n"));
+    println!(
+        "{cases} cases, {numbers} numbers in {} scenarios",
+        files.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "{} failures:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 /// Byte ranges and 1-based lines of every number written as a value in `text`
@@ -74,7 +84,8 @@ fn numeric_fields(text: &str) -> Vec<(usize, std::ops::Range<usize>)> {
                     start = None;
                     continue;
                 }
-                let part_of_number = ch.is_ascii_alphanumeric() || matches!(ch, '.' | '-' | '+' | '_');
+                let part_of_number =
+                    ch.is_ascii_alphanumeric() || matches!(ch, '.' | '-' | '+' | '_');
                 match (start, part_of_number) {
                     (None, true) => start = Some(j),
                     (Some(s), false) => {
@@ -103,7 +114,12 @@ fn push_number(
 ) {
     let tok = body[s..e].replace('_', "");
     // Numbers only, not booleans, words or strings.
-    if tok.parse::<f64>().is_ok() && tok.chars().next().is_some_and(|c| c.is_ascii_digit() || c == '-' || c == '+' || c == '.') {
+    if tok.parse::<f64>().is_ok()
+        && tok
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_digit() || c == '-' || c == '+' || c == '.')
+    {
         out.push((line, offset + s..offset + e));
     }
 }

@@ -4,7 +4,8 @@
 //! inputs (declared feed-through) and are updated lazily after a set.
 
 use build_fmu::{
-    CoSimModel, DefaultExperiment, FmuError, InstantiateContext, Log, ModelInfo, StepOk, Values, VarSpec,
+    CoSimModel, DefaultExperiment, FmuError, InstantiateContext, Log, ModelInfo, StepOk, Values,
+    VarSpec,
 };
 
 /// Number of channels.
@@ -20,7 +21,9 @@ macro_rules! channels {
         ];
     };
 }
-channels!(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19);
+channels!(
+    0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19
+);
 
 /// The gain model (stateless apart from a step counter).
 #[derive(Debug, Clone, Default)]
@@ -46,7 +49,11 @@ impl CoSimModel for Gain {
         version: env!("CARGO_PKG_VERSION"),
         author: "fmu-aircraft contributors",
         license: "MIT OR Apache-2.0",
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.01 },
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.01,
+        },
         variable_step: true,
     };
     const VARIABLES: &'static [VarSpec] = VARIABLES;
@@ -54,14 +61,25 @@ impl CoSimModel for Gain {
     fn instantiate(_ctx: &InstantiateContext) -> Result<Self, String> {
         Ok(Self::default())
     }
-    fn exit_initialization(&mut self, v: &mut Values, _t0: f64, _log: &mut Log) -> Result<(), FmuError> {
+    fn exit_initialization(
+        &mut self,
+        v: &mut Values,
+        _t0: f64,
+        _log: &mut Log,
+    ) -> Result<(), FmuError> {
         Self::compute(v);
         Ok(())
     }
     fn update_outputs(&mut self, v: &mut Values) {
         Self::compute(v);
     }
-    fn do_step(&mut self, v: &mut Values, _t: f64, _h: f64, _log: &mut Log) -> Result<StepOk, FmuError> {
+    fn do_step(
+        &mut self,
+        v: &mut Values,
+        _t: f64,
+        _h: f64,
+        _log: &mut Log,
+    ) -> Result<StepOk, FmuError> {
         self.steps += 1;
         Self::compute(v);
         Ok(StepOk::Continue)
