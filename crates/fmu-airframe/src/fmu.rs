@@ -61,6 +61,7 @@ struct Config {
     damping_inertial: bool,
     delta_isa: f64,
     runway: [f64; 6],
+    departure: Option<[f64; 4]>,
     dt: f64,
     relative_to_trim: bool,
     trim_elevator: f64,
@@ -74,6 +75,7 @@ snapshot::impl_snapshot!(Config {
     damping_inertial,
     delta_isa,
     runway,
+    departure,
     dt,
     relative_to_trim,
     trim_elevator,
@@ -188,6 +190,17 @@ impl AirframeFmu {
         };
         let frame = rwy.frame();
         af.runway = Some(frame);
+        af.departure = cfg.departure.map(|[lat, lon, elevation, heading]| {
+            Runway {
+                lat,
+                lon,
+                elevation,
+                heading,
+                length,
+                width,
+            }
+            .frame()
+        });
         let mut out = Outputs::default();
         af.outputs_into(None, &mut out); // sizes the per-engine vectors once
         Ok(Sim {
@@ -229,6 +242,14 @@ impl AirframeFmu {
                 r(v, vr::RUNWAY_LENGTH),
                 r(v, vr::RUNWAY_WIDTH),
             ],
+            departure: v.boolean[bvr::DEPARTURE_ENABLED as usize].then(|| {
+                [
+                    r(v, vr::DEPARTURE_LAT),
+                    r(v, vr::DEPARTURE_LON),
+                    r(v, vr::DEPARTURE_ELEVATION),
+                    r(v, vr::DEPARTURE_HEADING),
+                ]
+            }),
             dt,
             relative_to_trim: v.boolean[bvr::INPUTS_RELATIVE_TO_TRIM as usize],
             ..Default::default()
@@ -406,7 +427,11 @@ impl Sim {
                 ));
             }
             mode::RUNWAY_REST => {
-                let frame = af.runway.expect("runway frame set in build");
+                // On the departure runway if there is one.
+                let frame = af
+                    .departure
+                    .or(af.runway)
+                    .expect("runway frame set in build");
                 af.trim_on_ground(frame, r(v, vr::INIT_RUNWAY_X));
             }
             mode::FREE_STATE => {

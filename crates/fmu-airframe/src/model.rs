@@ -130,8 +130,12 @@ pub struct Airframe {
     pub wind_ned: Vec3,
     /// ISA temperature offset (K).
     pub delta_isa: f64,
-    /// Runway frame for ground effect, radio altitude and gear kinematics.
+    /// Destination runway frame: ILS emitters, and ground effect, radio altitude and gear
+    /// kinematics near it.
     pub runway: Option<RunwayFrame>,
+    /// Departure runway frame (a mission from one airport to another): ground effect, radio
+    /// altitude and gear kinematics refer to whichever of the two thresholds is nearer.
+    pub departure: Option<RunwayFrame>,
     /// Use inertial (instead of Earth-relative) body rates in the aerodynamic damping terms.
     pub damping_uses_inertial_rates: bool,
     /// Air data of the state at the end of the last substep (a cache, see [`AirCache`]).
@@ -188,6 +192,7 @@ impl Airframe {
             wind_ned: Vec3::ZERO,
             delta_isa: 0.0,
             runway: None,
+            departure: None,
             damping_uses_inertial_rates: false,
             air_cache: None,
         }
@@ -217,7 +222,24 @@ impl Airframe {
     /// Height of the ground-effect wing point above the runway plane over span (h/b);
     /// 10 (no ground effect) without a runway.
     pub fn h_over_b(&self, s: &RigidBodyState, cg: Vec3) -> f64 {
-        h_over_b(&self.aircraft, self.runway.as_ref(), s, cg)
+        h_over_b(&self.aircraft, self.ground_frame(s.pos_ecef), s, cg)
+    }
+
+    /// The runway frame the ground refers to at ECEF position `p` (m): the departure or the
+    /// destination runway, whichever threshold is nearer; `None` without a runway. The two
+    /// are far apart on a mission, so the switch happens high in cruise, where no output
+    /// derived from it (gear kinematics, radio altitude, ground effect) acts.
+    pub fn ground_frame(&self, p: Vec3) -> Option<&RunwayFrame> {
+        match (self.runway.as_ref(), self.departure.as_ref()) {
+            (Some(a), Some(d)) => {
+                if (p - d.origin_ecef).norm_squared() < (p - a.origin_ecef).norm_squared() {
+                    Some(d)
+                } else {
+                    Some(a)
+                }
+            }
+            (a, d) => a.or(d),
+        }
     }
 
     /// Aerodynamic and propulsive loads at a state (engine state held).
@@ -433,7 +455,7 @@ fn compute_loads(
         q_hat: hat[1],
         r_hat: hat[2],
         alpha_dot_hat: hat[3],
-        h_over_b: h_over_b(&af.aircraft, af.runway.as_ref(), s, m.cg),
+        h_over_b: h_over_b(&af.aircraft, af.ground_frame(s.pos_ecef), s, m.cg),
     };
     let coeffs = af.aircraft.aero.coefficients(&inputs);
     let (f, mo) = af

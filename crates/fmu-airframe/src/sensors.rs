@@ -106,10 +106,11 @@ impl Airframe {
             .collect()
     }
 
-    /// Runway-relative kinematics (None without a runway).
+    /// Kinematics relative to the ground runway ([`Airframe::ground_frame`]; None without
+    /// a runway).
     pub fn runway_kinematics(&self) -> Option<RunwayKinematics> {
-        let f = self.runway.as_ref()?;
         let s = &self.state.body;
+        let f = self.ground_frame(s.pos_ecef)?;
         let pos = f.ecef_to_runway(s.pos_ecef);
         // C_b,rwy = C_be · C_erwy (C_re is ECEF → runway).
         let c_eb = s.q_eb.to_dcm();
@@ -151,13 +152,14 @@ impl Airframe {
         out.euler = ad.c_bn.to_euler_321();
         let rk = self.runway_kinematics().unwrap_or_default();
         out.runway = rk;
-        out.radio_alt = if self.runway.is_some() {
+        out.radio_alt = if self.runway.is_some() || self.departure.is_some() {
             -rk.pos.z - self.aircraft.ground.map(|g| g.cg_height).unwrap_or(0.0)
         } else {
             0.0
         };
-        if let (Some(ils), Some(_)) = (ils, self.runway.as_ref()) {
-            let sig = ils.receive(rk.pos);
+        if let (Some(ils), Some(dest)) = (ils, self.runway.as_ref()) {
+            // The emitters stand at the destination runway.
+            let sig = ils.receive(dest.ecef_to_runway(s.pos_ecef));
             out.ils_loc_dev = sig.loc_dev;
             out.ils_gs_dev = sig.gs_dev;
             out.ils_valid = sig.loc_valid && sig.gs_valid;

@@ -333,7 +333,9 @@ impl Airframe {
             self.controls.reverse[i] = 0.0;
             self.state.engines[i] = e.steady(0.0);
         }
-        self.runway = Some(runway);
+        if self.runway.is_none() && self.departure.is_none() {
+            self.runway = Some(runway);
+        }
         self.state.alpha_prev = 0.0;
         self.state.alpha_dot = 0.0;
     }

@@ -226,8 +226,16 @@ pub mod vr {
     pub const INIT_RUNWAY_X: u32 = 106;
     /// `solver.dt`.
     pub const SOLVER_DT: u32 = 107;
+    /// `departure.lat`.
+    pub const DEPARTURE_LAT: u32 = 108;
+    /// `departure.lon`.
+    pub const DEPARTURE_LON: u32 = 109;
+    /// `departure.elevation`.
+    pub const DEPARTURE_ELEVATION: u32 = 110;
+    /// `departure.heading`.
+    pub const DEPARTURE_HEADING: u32 = 111;
     /// Number of Real variables.
-    pub const N: u32 = 108;
+    pub const N: u32 = 112;
 }
 
 /// Value references of the Integer and Enumeration variables.
@@ -248,6 +256,8 @@ pub mod bvr {
     pub const INPUTS_RELATIVE_TO_TRIM: u32 = 1;
     /// `aero.damping_inertial_rates`.
     pub const DAMPING_INERTIAL_RATES: u32 = 2;
+    /// `departure.enabled`.
+    pub const DEPARTURE_ENABLED: u32 = 3;
 }
 
 /// Value references of the String variables.
@@ -978,6 +988,34 @@ pub const VARIABLES: &[VarSpec] = &[
         .range(1e-05, 0.1)
         .unit("s")
         .describe("Largest internal RK4 step; each communication step is split into equal substeps no longer than this"),
+    VarSpec::real("departure.lat", vr::DEPARTURE_LAT)
+        .parameter()
+        .start_real(0.0)
+        .range(-FRAC_PI_2, FRAC_PI_2)
+        .unit("rad")
+        .display("deg")
+        .describe("Departure runway threshold latitude (used with departure.enabled)"),
+    VarSpec::real("departure.lon", vr::DEPARTURE_LON)
+        .parameter()
+        .start_real(0.0)
+        .range(-TAU, TAU)
+        .unit("rad")
+        .display("deg")
+        .describe("Departure runway threshold longitude (used with departure.enabled)"),
+    VarSpec::real("departure.elevation", vr::DEPARTURE_ELEVATION)
+        .parameter()
+        .start_real(0.0)
+        .range(-500.0, 10000.0)
+        .unit("m")
+        .display("ft")
+        .describe("Departure runway elevation, height above the ellipsoid (used with departure.enabled)"),
+    VarSpec::real("departure.heading", vr::DEPARTURE_HEADING)
+        .parameter()
+        .start_real(0.0)
+        .range(-TAU, TAU)
+        .unit("rad")
+        .display("deg")
+        .describe("Departure runway true heading in the take-off direction (used with departure.enabled)"),
 
     VarSpec::enumeration("earth_model", ivr::EARTH_MODEL, "EarthModel")
         .parameter()
@@ -1003,6 +1041,10 @@ pub const VARIABLES: &[VarSpec] = &[
         .parameter()
         .start_bool(false)
         .describe("Aerodynamic damping from inertial body rates instead of Earth-relative rates"),
+    VarSpec::boolean("departure.enabled", bvr::DEPARTURE_ENABLED)
+        .parameter()
+        .start_bool(false)
+        .describe("A departure runway departure.*: at-rest initialisation on it, and gear kinematics, radio altitude and ground effect refer to the nearer of the departure and destination thresholds"),
     VarSpec::string("aircraft", svr::AIRCRAFT)
         .parameter()
         .start_str("a320")

@@ -235,6 +235,40 @@ impl Default for FcsParams {
     }
 }
 
+/// Highest calibrated airspeed the reference asks for: VMO 350 kt (aircraft-data.md,
+/// OpenAP A320 envelope) less a 10 kt margin (m/s).
+const V_MAX_CAS: f64 = 340.0 * KT;
+/// Calibrated airspeed limit below FL100 (ICAO Doc 8168 / physics.md §10.3: 250 kt) (m/s).
+const V_FL100_CAS: f64 = 250.0 * KT;
+/// FL100 as a pressure altitude (m), and the band above it over which the limit blends
+/// from 250 kt to [`V_MAX_CAS`] so that the aircraft slows down before it reaches FL100.
+const H_FL100: f64 = 10_000.0 * FT;
+const H_FL100_BAND: f64 = 4_000.0 * FT;
+/// Deceleration the approach speed schedule plans with (m/s²): about half of what an
+/// A320-class aircraft achieves at idle in level flight, so that it is flyable on a
+/// descending path with the speed brakes.
+const APP_DECEL: f64 = 0.25;
+/// Distance before the threshold by which the schedule reaches V_app (m): stabilised by
+/// 1 000 ft AAL (physics.md §10.3), 5.8 km on a 3° path, plus margin.
+const APP_STAB_DIST: f64 = 8_000.0;
+/// Largest in-flight speed-brake deflection (rad), and the specific-energy excess over
+/// the reference (m) at which it starts to open and the band over which it opens fully
+/// once the thrust is at idle.
+const SPEEDBRAKE_MAX: f64 = 20.0 * DEG;
+const SPEEDBRAKE_START: f64 = 20.0;
+const SPEEDBRAKE_BAND: f64 = 100.0;
+
+/// Calibrated-airspeed limit of the reference (m/s) at pressure altitude `h_p` (m) and
+/// along-track distance `dist_thr` (m) to the threshold: the smallest of VMO less a margin,
+/// 250 kt below FL100 (blended over the band above it), and the approach deceleration
+/// schedule `√(V_app² + 2·a·(d − d_stab))` that reaches `v_app` at [`APP_STAB_DIST`].
+pub fn cas_limit(h_p: f64, dist_thr: f64, v_app: f64) -> f64 {
+    let w = ((h_p - H_FL100) / H_FL100_BAND).clamp(0.0, 1.0);
+    let en_route = V_FL100_CAS + w * (V_MAX_CAS - V_FL100_CAS);
+    let d = (dist_thr - APP_STAB_DIST).max(0.0);
+    en_route.min((v_app * v_app + 2.0 * APP_DECEL * d).sqrt())
+}
+
 /// Run-time state of the FCS (everything that a snapshot must restore).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FcsState {
@@ -584,16 +618,31 @@ impl Fcs {
                     st.tecs.reset(thr0, s.theta);
                 }
                 st.tecs.idle = 0.0;
-                st.tecs.max = if state == FlightState::CL { 1.0 } else { 0.95 };
+                st.tecs.max = 1.0;
+                // The plan's speed within the airspeed limits (as TAS at the current
+                // TAS/CAS ratio); the limited speed drops the plan's speed rate.
+                // The approach deceleration schedule applies in the descent only.
+                let d_sched = if state == FlightState::DE {
+                    dist_thr
+                } else {
+                    f64::INFINITY
+                };
+                let v_lim = tas_limit(s, d_sched, self.params.v_app);
+                let (v_c, v_dot_ff) = if rf.v > v_lim {
+                    (v_lim, 0.0)
+                } else {
+                    (rf.v, rf.v_dot)
+                };
+                g.v_cmd = v_c;
                 let out = st.tecs.step(
                     &TecsInput {
                         h_c: rf.alt,
                         h: s.h,
                         h_dot_ff: rf.h_dot,
                         h_dot,
-                        v_c: rf.v,
+                        v_c,
                         v: s.tas,
-                        v_dot_ff: rf.v_dot,
+                        v_dot_ff,
                         v_dot,
                         gamma_override: None,
                         k_throttle: self.params.weight_to_thrust
@@ -604,6 +653,9 @@ impl Fcs {
                 throttle = out.throttle;
                 theta_c = Some(out.theta_c);
                 g.gamma_cmd = st.tecs.gamma_c;
+                if state == FlightState::DE {
+                    cmd.spoiler = speedbrake(throttle, energy_excess(s, rf.alt, v_c), height);
+                }
                 in_air_lateral = true;
                 cmd.gear_down = false;
                 flap_c = if s.cas < 190.0 * KT && height < 3000.0 {
@@ -624,8 +676,9 @@ impl Fcs {
                     st.approach = Approach { ..st.approach };
                     st.ap_v_max = s.tas.max(self.params.v_app);
                 }
-                // Speed: the plan's speed, decelerating to V_app inside 8 km of the threshold.
-                let v_cap = self.params.v_app + ((dist_thr - 8000.0).max(0.0) * 0.006);
+                // Speed: the plan's speed within the airspeed limits and the deceleration
+                // schedule to V_app (`cas_limit`), never faster than at the approach entry.
+                let v_cap = tas_limit(s, dist_thr, self.params.v_app);
                 let v_c = rf.v.min(v_cap).min(st.ap_v_max).max(self.params.v_app);
                 g.v_cmd = v_c;
                 // Vertical deviation from the glide path (ILS, else runway geometry).
@@ -688,6 +741,10 @@ impl Fcs {
                 throttle = out.throttle;
                 theta_c = Some(out.theta_c);
                 g.gamma_cmd = st.tecs.gamma_c;
+                if !st.approach.flare {
+                    let e = energy_excess(s, rf.alt.max(gp_alt), v_c);
+                    cmd.spoiler = speedbrake(throttle, e, height);
+                }
                 if st.approach.flare {
                     let a = &mut st.approach;
                     a.t_flare += dt;
@@ -829,4 +886,26 @@ impl Fcs {
         st.cmd = cmd;
         st.guidance = g;
     }
+}
+
+/// [`cas_limit`] as a true airspeed (m/s), at the measured TAS/CAS ratio.
+fn tas_limit(s: &Sensors, dist_thr: f64, v_app: f64) -> f64 {
+    let ratio = if s.cas > 10.0 { s.tas / s.cas } else { 1.0 };
+    cas_limit(s.h_pressure, dist_thr, v_app) * ratio
+}
+
+/// Specific total energy above the reference (m): `(h − h_c) + (V² − V_c²)/(2g)`.
+fn energy_excess(s: &Sensors, h_c: f64, v_c: f64) -> f64 {
+    (s.h - h_c) + (s.tas * s.tas - v_c * v_c) / (2.0 * G0)
+}
+
+/// In-flight speed-brake command (rad): with the thrust at idle, opens with the
+/// specific-energy excess `e` (m) above the reference between [`SPEEDBRAKE_START`] and
+/// [`SPEEDBRAKE_START`] + [`SPEEDBRAKE_BAND`]; retracted below 1 000 ft above the runway
+/// (`height`, m).
+fn speedbrake(throttle: f64, e: f64, height: f64) -> f64 {
+    if throttle > 0.02 || height < 1000.0 * FT {
+        return 0.0;
+    }
+    SPEEDBRAKE_MAX * ((e - SPEEDBRAKE_START) / SPEEDBRAKE_BAND).clamp(0.0, 1.0)
 }

@@ -307,6 +307,10 @@ impl StateMachine {
             CL => {
                 if !level_ok {
                     CL
+                } else if i.planned == PhaseKind::Descent && i.h_dot_ref < -1.0 {
+                    // The planned descent has begun (a level segment the aircraft could not
+                    // quite hold, e.g. at its ceiling, leaves it in CL).
+                    DE
                 } else if i.h_err.abs() < self.thr.level_capture && i.h_dot_ref.abs() < 1.0 {
                     CR
                 } else if i.h_err < -self.thr.level_release && i.h_dot_ref < -1.0 {
@@ -318,6 +322,8 @@ impl StateMachine {
             CR => {
                 if !level_ok {
                     CR
+                } else if i.planned == PhaseKind::Descent && i.h_dot_ref < -1.0 {
+                    DE
                 } else if i.h_err > self.thr.level_release {
                     CL
                 } else if i.h_err < -self.thr.level_release {
