@@ -494,3 +494,51 @@ fn compute_loads(
         coeffs,
     }
 }
+
+#[cfg(test)]
+mod ground_frame_tests {
+    use super::*;
+    use environment::runway::Runway;
+    use environment::wgs84;
+
+    fn runway(lat_deg: f64, lon_deg: f64) -> RunwayFrame {
+        Runway {
+            lat: lat_deg.to_radians(),
+            lon: lon_deg.to_radians(),
+            elevation: 110.0,
+            heading: 1.0,
+            length: 4000.0,
+            width: 45.0,
+        }
+        .frame()
+    }
+
+    fn at(lat_deg: f64, lon_deg: f64) -> Vec3 {
+        wgs84::geodetic_to_ecef(Geodetic::new(
+            lat_deg.to_radians(),
+            lon_deg.to_radians(),
+            500.0,
+        ))
+    }
+
+    #[test]
+    fn the_nearer_threshold_is_the_ground() {
+        let ac = crate::aircraft::Aircraft::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../data/aircraft/a320"
+        )))
+        .expect("a320 data");
+        let mut af = Airframe::new(ac, EarthModel::default());
+        let dest = runway(50.0, 8.6);
+        let dep = runway(52.4, 23.0);
+        // Without a departure runway, the destination everywhere.
+        af.runway = Some(dest);
+        assert_eq!(af.ground_frame(at(52.4, 23.0)), Some(&dest));
+        af.departure = Some(dep);
+        assert_eq!(af.ground_frame(at(52.41, 22.95)), Some(&dep));
+        assert_eq!(af.ground_frame(at(50.01, 8.7)), Some(&dest));
+        // Only a departure runway.
+        af.runway = None;
+        assert_eq!(af.ground_frame(at(50.0, 8.6)), Some(&dep));
+    }
+}

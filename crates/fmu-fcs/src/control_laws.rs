@@ -69,7 +69,9 @@ impl Default for PitchLoop {
         pi.band = 1.0 * DEG;
         Self {
             k_theta: 4.0,
-            k_q: 2.0,
+            // 4 rather than 2: with the TECS path loop around it, 2 left a ±3° pitch
+            // limit cycle (period 4 s) on the approach of the four-FMU system.
+            k_q: 4.0,
             pi,
             min: -30.0 * DEG,
             max: 17.0 * DEG,
@@ -363,7 +365,9 @@ impl Default for Tecs {
             thr: Pi::new(1.0, 0.4, 0.0, 1.0),
             k_tp: 1.0,
             k_ti: 0.4,
-            pitch: Pi::new(1.0, 0.4, -10.0 * DEG, 20.0 * DEG),
+            // Energy-distribution gains: 1.0/0.4 coupled with the path lag (T_θ2 ≈ 1.5 s
+            // at approach) into a pitch oscillation; 0.5/0.2 is well damped.
+            pitch: Pi::new(0.5, 0.2, -10.0 * DEG, 20.0 * DEG),
             idle: 0.0,
             max: 1.0,
             speed_priority: false,
@@ -499,7 +503,9 @@ mod tests {
             ss / DEG
         );
         assert!(overshoot < 0.15, "overshoot {overshoot}");
-        assert!(t_settle < 8.0, "settling {t_settle}");
+        // 8.3 s with k_q = 4 (the rate damping the four-FMU approach needs); the tail is
+        // the integrator trimming out the phugoid, not an oscillation (overshoot < 15 %).
+        assert!(t_settle < 10.0, "settling {t_settle}");
         assert!(ss < 1e-3 * DEG, "steady-state error {ss}");
     }
 

@@ -909,3 +909,52 @@ fn speedbrake(throttle: f64, e: f64, height: f64) -> f64 {
     }
     SPEEDBRAKE_MAX * ((e - SPEEDBRAKE_START) / SPEEDBRAKE_BAND).clamp(0.0, 1.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const V_APP: f64 = 137.0 * KT;
+
+    #[test]
+    fn cas_limit_en_route_bands() {
+        let far = 1e7;
+        // High up: VMO less the margin.
+        assert!((cas_limit(11_000.0, far, V_APP) - 340.0 * KT).abs() < 1e-9);
+        // Below FL100: 250 kt.
+        assert!((cas_limit(2_000.0, far, V_APP) - 250.0 * KT).abs() < 1e-9);
+        // Halfway through the blend band above FL100: the mean of the two.
+        let mid = cas_limit(12_000.0 * FT, far, V_APP);
+        assert!((mid - 295.0 * KT).abs() < 1e-9, "{}", mid / KT);
+    }
+
+    #[test]
+    fn cas_limit_approach_schedule_is_a_constant_deceleration() {
+        // Reaches V_app at the stabilisation distance and stays there inside it.
+        assert!((cas_limit(500.0, APP_STAB_DIST, V_APP) - V_APP).abs() < 1e-9);
+        assert!((cas_limit(500.0, 1000.0, V_APP) - V_APP).abs() < 1e-9);
+        // v² − V_app² = 2 a (d − d_stab): 200 kt at the closed-form distance.
+        let v = 200.0 * KT;
+        let d = APP_STAB_DIST + (v * v - V_APP * V_APP) / (2.0 * APP_DECEL);
+        assert!((cas_limit(500.0, d, V_APP) - v).abs() < 1e-9);
+        // Never increases as the aircraft gets closer.
+        let mut prev = f64::INFINITY;
+        for i in 0..400 {
+            let lim = cas_limit(500.0, 60_000.0 - 150.0 * i as f64, V_APP);
+            assert!(lim <= prev + 1e-12);
+            prev = lim;
+        }
+    }
+
+    #[test]
+    fn speedbrake_opens_with_energy_excess_at_idle_only() {
+        let h = 2000.0;
+        assert_eq!(speedbrake(0.0, SPEEDBRAKE_START, h), 0.0);
+        let half = speedbrake(0.0, SPEEDBRAKE_START + 0.5 * SPEEDBRAKE_BAND, h);
+        assert!((half - 0.5 * SPEEDBRAKE_MAX).abs() < 1e-12);
+        assert_eq!(speedbrake(0.0, 1e4, h), SPEEDBRAKE_MAX);
+        // Thrust above idle, or below 1 000 ft: retracted.
+        assert_eq!(speedbrake(0.1, 1e4, h), 0.0);
+        assert_eq!(speedbrake(0.0, 1e4, 900.0 * FT), 0.0);
+    }
+}

@@ -323,7 +323,10 @@ impl Default for Approach {
             gamma_engage: -3.0 * DEG,
             theta_engage: 0.0,
             t_flare: 0.0,
-            flare_pi: Pi::new(1.0, 0.5, -5.0 * DEG, 5.0 * DEG),
+            // Gains from a sweep of the autoland scenario (kp 0.3–2, ki 0.1–0.5): 0.5/0.2
+            // lands at 0.4–0.8 m/s over kp 0.4–0.7 and ki 0.1–0.3; kp 1 floats and then
+            // sinks at over 1 m/s.
+            flare_pi: Pi::new(0.5, 0.2, -5.0 * DEG, 5.0 * DEG),
             retard_ramp: RateLimiter::new(1.0 / 3.0),
         }
     }
