@@ -232,8 +232,9 @@ fn touchdown_metrics(r: &RunReport, m: &mut Map<String, Json>) {
         return;
     };
     // The debounced WOW lags the contact by its on-delay: take the largest sink rate of the
-    // last 0.5 s before it.
-    let t0 = t[td] - 0.5;
+    // last 0.5 s before it (at least the two samples before it when the output is sparse).
+    let dt_out = if td > 0 { t[td] - t[td - 1] } else { 0.0 };
+    let t0 = t[td] - 0.5_f64.max(2.0 * dt_out);
     let sink = (air..=td)
         .filter(|&i| t[i] >= t0)
         .map(|i| vd[i])

@@ -1,0 +1,173 @@
+"""The paper's five use cases flown closed loop by the four FMUs through our master
+(`cargo xtask run <scenario>`), each judged against the paper's figures or the aims stated
+in its scenario file. The FMUs must be packaged (`cargo xtask test` does it first).
+
+The numbers come from the run's summary.json (`metrics`, computed by xtask/src/metrics.rs
+from the CSV); docs/validation.md lists the measured values."""
+import csv
+import json
+import pathlib
+import subprocess
+import tempfile
+
+import pytest
+
+from conftest import ROOT
+
+KT = 0.514444
+FT = 0.3048
+
+
+def run(scenario):
+    out = pathlib.Path(tempfile.mkdtemp(prefix=f"uc-{scenario}-"))
+    subprocess.run(["cargo", "xtask", "run", scenario, "--no-package", "--out", str(out)],
+                   cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+    summary = json.loads((out / f"{scenario}.summary.json").read_text())
+    return out, summary
+
+
+def states(summary):
+    return [s for s, _ in summary["metrics"]["flight_states"]]
+
+
+def is_subsequence(sub, seq):
+    it = iter(seq)
+    return all(any(x == y for y in it) for x in sub)
+
+
+@pytest.fixture(scope="module")
+def cruise_turn():
+    return run("cruise-turn")
+
+
+def test_cruise_turn_holds_course_altitude_and_bank_limit(cruise_turn):
+    _, s = cruise_turn
+    m = s["metrics"]
+    assert s["status"] == "completed"
+    # Aims of scenarios/cruise-turn.toml: new course within 1 deg, altitude within 100 ft,
+    # bank within the autopilot's 45 deg limit (paper §5.1).
+    assert abs(m["final_course_error_deg"]) < 1.0
+    assert m["max_course_error_after_capture_deg"] <= 1.0
+    assert m["max_altitude_deviation_ft"] < 100.0
+    assert m["max_roll_deg"] < 45.5
+    assert abs(m["final_heading_deg"] - 45.0) < 1.0
+
+
+@pytest.fixture(scope="module")
+def force_fight():
+    return run("force-fight")
+
+
+def test_force_fight_trends_match_the_paper(force_fight):
+    _, s = force_fight
+    cases = s["metrics"]["cases"]
+    for name in ["none", "gain", "delay", "offset", "stuck", "runaway-up", "runaway-down"]:
+        assert cases[name]["status"] == "completed", name
+        # The autopilot still completes the 45 deg course change with the deviated EMA2.
+        assert abs(cases[name]["final_course_error_deg"]) < 1.0, name
+    none, gain, delay, offset = (cases[k] for k in ["none", "gain", "delay", "offset"])
+    # Identical EMAs do not twist the aileron.
+    assert none["max_twist_moment_Nm"] < 1e-6
+    # Paper §5.1, Figure 7: every deviation twists the surface while the actuators move...
+    for c in (gain, delay, offset):
+        assert c["max_twist_moment_Nm"] > 10.0
+    # ...the time delay's moment vanishes once the new course is held (no control activity)...
+    assert abs(delay["final_twist_moment_Nm"]) < 0.01 * delay["max_twist_moment_Nm"]
+    # ...and the rod offset leaves a large, persisting twist: the largest of the three.
+    assert abs(offset["final_twist_moment_Nm"]) > 0.9 * offset["max_twist_moment_Nm"]
+    assert offset["max_twist_moment_Nm"] > max(gain["max_twist_moment_Nm"], delay["max_twist_moment_Nm"])
+    # Runaways drive the surface into opposite stops: twists of opposite sign.
+    assert cases["runaway-up"]["final_twist_moment_Nm"] * cases["runaway-down"]["final_twist_moment_Nm"] < 0
+
+
+@pytest.fixture(scope="module")
+def rto():
+    return run("rto")
+
+
+def test_rejected_takeoff_stops_near_the_papers_distance(rto):
+    _, s = rto
+    m = s["metrics"]
+    assert s["status"] == "stopped"
+    assert m["final_ground_speed_mps"] < 0.1
+    # The abort happens at the decision speed (100 kt ground speed, FCS default).
+    assert abs(m["decision_speed_kt"] - 100.0) < 2.0
+    # Paper §5.2: 72.69 t stops after 882.5 m including the acceleration phase; ours is an
+    # independent model of the same aircraft class: within 10 %.
+    assert abs(m["stop_distance_m"] - 882.5) < 0.10 * 882.5
+    # Centreline kept during acceleration and braking.
+    assert m["max_lateral_deviation_m"] < 2.0
+    # Braking deceleration bounded by the dry-runway friction (about 0.5-0.6 g at most).
+    assert 2.0 < m["max_deceleration_mps2"] < 6.0
+
+
+def check_landing(m, rollout=True):
+    assert m["touchdown"]
+    # Aims (scenarios/autoland.toml): sink rate 0.3-0.9 m/s, 300-700 m past the threshold,
+    # within 3 m of the centreline; stopped on the 4 000 m runway, on the centreline.
+    assert 0.3 <= m["touchdown_sink_rate_mps"] <= 0.9
+    assert 300.0 <= m["touchdown_distance_from_threshold_m"] <= 700.0
+    assert abs(m["touchdown_lateral_offset_m"]) < 3.0
+    assert 0.0 < m["touchdown_pitch_deg"] < 9.0  # no nose-first contact, no tail strike (~11 deg)
+    if rollout:
+        assert abs(m["max_rollout_lateral_deviation_m"]) < 5.0
+
+
+@pytest.fixture(scope="module")
+def autoland():
+    return run("autoland")
+
+
+def test_autoland_touches_down_in_the_touchdown_zone_and_stops_on_the_runway(autoland):
+    _, s = autoland
+    m = s["metrics"]
+    assert s["status"] == "stopped"
+    check_landing(m)
+    assert m["stop_distance_from_threshold_m"] < 4000.0
+    assert m["final_ground_speed_mps"] < 0.1
+    assert is_subsequence(["AP", "LD"], states(s))
+
+
+@pytest.fixture(scope="module")
+def city_pair():
+    return run("city-pair")
+
+
+def test_city_pair_flies_every_phase_of_table_1(city_pair):
+    out, s = city_pair
+    m = s["metrics"]
+    assert s["status"] == "stopped"
+    assert m["finished"]
+    # Paper §4.1: the flight states of the mission in order.
+    assert is_subsequence(["RU", "TA", "TO", "CL", "CR", "DE", "AP", "LD", "TA"], states(s))
+    # The metric's rollout deviation includes the taxi-in beyond the runway end; the
+    # rollout on the runway is checked from the CSV below.
+    check_landing(m, rollout=False)
+    # Cruise at FL390 / M 0.78 tracked closely (the aircraft is near its ceiling there).
+    assert m["max_cruise_altitude_error_ft"] < 300.0
+    assert m["max_cruise_speed_error_kt"] < 5.0
+    # Trip fuel of the 1 037 km mission: OpenAP gives 2 590 kg/h at FL390, M 0.78, 65 t
+    # (aircraft-data.md) for 45 min of cruise, plus climb, descent and 30 min of taxi:
+    # 3-5.5 t is the plausible band for an A320-class aircraft.
+    assert 3000.0 < m["fuel_burned_kg"] < 5500.0
+
+
+def test_city_pair_csv_stays_finite_and_on_the_plan(city_pair):
+    out, _ = city_pair
+    with open(out / "city-pair.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) > 1000
+    for row in rows:
+        for k, v in row.items():
+            assert v not in ("NaN", "nan", "inf", "-inf"), (k, row["time"])
+    # Rollout on the runway (touchdown to the runway end, 4 000 m): on the centreline.
+    on_runway = [r for r in rows if float(r["time"]) > 3000.0 and r["gear.gear.wow"] in ("1", "true")
+                 and 0.0 < float(r["airframe.kin.rwy.x"]) < 4000.0]
+    assert on_runway
+    assert max(abs(float(r["airframe.kin.rwy.y"])) for r in on_runway) < 5.0
+    # Never faster than VMO (350 kt) nor above the ceiling (12 500 m).
+    assert max(float(r["airframe.air.cas"]) for r in rows) < 350.0 * KT
+    assert max(float(r["airframe.nav.h"]) for r in rows) < 12500.0
+    # The mass only decreases (fuel burn), by the fuel burned.
+    m = [float(r["airframe.mass.total"]) for r in rows]
+    assert all(b <= a + 1e-9 for a, b in zip(m, m[1:]))
