@@ -31,9 +31,7 @@ pytestmark = pytest.mark.parametrize("name", ALL_FMUS)
 
 # Open findings in crates this test's author must not edit (routed to their owners, see
 # docs/robustness.md): the test still runs and reports them, as an expected failure.
-KNOWN_BAD_VALUES = {
-    "FlightControl": "sensor inputs imu.*, nav.v*, radio.alt accept 1e300 (no declared range, not refused by the model)",
-}
+KNOWN_BAD_VALUES = {}
 
 
 def known(name, table):

@@ -318,6 +318,7 @@ impl Src {
     }
 
     fn parse<T: for<'de> Deserialize<'de>>(&self) -> Result<T, LoadError> {
+        self.refuse_non_finite()?;
         toml::from_str(&self.text).map_err(|e| {
             let span = e.span();
             // The key on the offending line, if the line has one.
@@ -340,6 +341,81 @@ impl Src {
             self.err(span, &field, msg)
         })
     }
+}
+
+impl Src {
+    /// Refuse the TOML literals `nan` and `inf` (with or without a sign) anywhere on the
+    /// value side, naming the line and the key: no number in an aircraft file may be
+    /// non-finite. Comments, strings and table headers are skipped; multi-line arrays are
+    /// followed by their bracket depth.
+    fn refuse_non_finite(&self) -> Result<(), LoadError> {
+        let mut depth = 0usize;
+        let mut key = String::new();
+        for (n, raw) in self.text.lines().enumerate() {
+            let line = strip_comment(raw);
+            let t = line.trim_start();
+            if depth == 0 && t.starts_with('[') {
+                continue; // a table header
+            }
+            let value = if depth == 0 {
+                match t.split_once('=') {
+                    Some((k, v)) => {
+                        key = k.trim().to_string();
+                        v
+                    }
+                    None => continue,
+                }
+            } else {
+                t
+            };
+            let mut in_str: Option<char> = None;
+            let mut tok = String::new();
+            for c in value.chars().chain(std::iter::once(' ')) {
+                if let Some(q) = in_str {
+                    if c == q {
+                        in_str = None;
+                    }
+                    continue;
+                }
+                if c.is_ascii_alphanumeric() || matches!(c, '+' | '-' | '_' | '.') {
+                    tok.push(c);
+                    continue;
+                }
+                let word = tok.trim_start_matches(['+', '-']);
+                if word == "nan" || word == "inf" {
+                    return Err(LoadError {
+                        file: self.file.clone(),
+                        line: n + 1,
+                        field: key.clone(),
+                        message: format!("`{tok}` is not a finite number"),
+                    });
+                }
+                tok.clear();
+                match c {
+                    '"' | '\'' => in_str = Some(c),
+                    '[' => depth += 1,
+                    ']' => depth = depth.saturating_sub(1),
+                    _ => {}
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// `line` without a trailing `#` comment (a `#` inside a string is kept).
+fn strip_comment(line: &str) -> &str {
+    let mut in_str: Option<char> = None;
+    for (i, c) in line.char_indices() {
+        match in_str {
+            Some(q) if c == q => in_str = None,
+            Some(_) => {}
+            None if c == '"' || c == '\'' => in_str = Some(c),
+            None if c == '#' => return &line[..i],
+            None => {}
+        }
+    }
+    line
 }
 
 fn finite_positive(src: &Src, v: f64, field: &str) -> Result<f64, LoadError> {
@@ -401,13 +477,14 @@ fn read_csv(dir: &Path, name: &str, dims: usize) -> Result<(Vec<Vec<f64>>, Vec<f
         message: m,
     };
     let num = |line: usize, col: usize, s: &str| -> Result<f64, LoadError> {
-        s.parse::<f64>().map_err(|_| {
-            bad(
+        match s.parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => Err(bad(
                 line,
                 &format!("column {}", col + 1),
-                format!("`{s}` is not a number"),
-            )
-        })
+                format!("`{s}` is not a finite number"),
+            )),
+        }
     };
     match dims {
         1 => {

@@ -467,11 +467,21 @@ pub const VARIABLES: &[VarSpec] = &[
     .range(-2000.0, 30000.0)
     .display("ft"),
     // Inertial.
-    input("imu.p", vr::P, 0.0, "rad/s", "Roll rate, body axes").display("deg/s"),
-    input("imu.q", vr::Q, 0.0, "rad/s", "Pitch rate, body axes").display("deg/s"),
-    input("imu.r", vr::R, 0.0, "rad/s", "Yaw rate, body axes").display("deg/s"),
-    input("imu.ax", vr::AX, 0.0, "m/s2", "Specific force, body x").display("g"),
-    input("imu.ay", vr::AY, 0.0, "m/s2", "Specific force, body y").display("g"),
+    input("imu.p", vr::P, 0.0, "rad/s", "Roll rate, body axes")
+        .range(-100.0, 100.0)
+        .display("deg/s"),
+    input("imu.q", vr::Q, 0.0, "rad/s", "Pitch rate, body axes")
+        .range(-100.0, 100.0)
+        .display("deg/s"),
+    input("imu.r", vr::R, 0.0, "rad/s", "Yaw rate, body axes")
+        .range(-100.0, 100.0)
+        .display("deg/s"),
+    input("imu.ax", vr::AX, 0.0, "m/s2", "Specific force, body x")
+        .range(-1000.0, 1000.0)
+        .display("g"),
+    input("imu.ay", vr::AY, 0.0, "m/s2", "Specific force, body y")
+        .range(-1000.0, 1000.0)
+        .display("g"),
     input(
         "imu.az",
         vr::AZ,
@@ -479,6 +489,7 @@ pub const VARIABLES: &[VarSpec] = &[
         "m/s2",
         "Specific force, body z (−g in level flight)",
     )
+    .range(-1000.0, 1000.0)
     .display("g"),
     // Attitude.
     input("att.phi", vr::PHI, 0.0, "rad", "Bank angle (3-2-1 Euler)")
@@ -530,9 +541,15 @@ pub const VARIABLES: &[VarSpec] = &[
     )
     .range(-2000.0, 30000.0)
     .display("ft"),
-    input("nav.vn", vr::VN, 0.0, "m/s", "North velocity").display("kt"),
-    input("nav.ve", vr::VE, 0.0, "m/s", "East velocity").display("kt"),
-    input("nav.vd", vr::VD, 0.0, "m/s", "Down velocity").display("ft/min"),
+    input("nav.vn", vr::VN, 0.0, "m/s", "North velocity")
+        .range(-2000.0, 2000.0)
+        .display("kt"),
+    input("nav.ve", vr::VE, 0.0, "m/s", "East velocity")
+        .range(-2000.0, 2000.0)
+        .display("kt"),
+    input("nav.vd", vr::VD, 0.0, "m/s", "Down velocity")
+        .range(-2000.0, 2000.0)
+        .display("ft/min"),
     input("nav.gs", vr::GS, 0.0, "m/s", "Ground speed")
         .range(0.0, 1000.0)
         .display("kt"),
@@ -552,6 +569,10 @@ pub const VARIABLES: &[VarSpec] = &[
         "m",
         "Radio height above the runway",
     )
+    // The airframe's radio altitude is the height above the runway plane, which far from
+    // the runway includes the Earth's curvature (90 km at 1 000 km): a wide range that
+    // still refuses absurd values.
+    .range(-1000.0, 1.0e7)
     .display("ft"),
     // ILS and gear.
     input(
