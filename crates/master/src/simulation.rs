@@ -206,9 +206,22 @@ struct Node {
     ii_val: Vec<i32>,
     bi_vr: Vec<u32>,
     bi_val: Vec<i32>,
+    // Start values of the connected inputs, restored at the start of every run.
+    ri_start: Vec<f64>,
+    ii_start: Vec<i32>,
+    bi_start: Vec<i32>,
 }
 
 impl Node {
+    /// Put the start values back into the connected-input buffers: a second run (after
+    /// `fmi2Reset`) must not see the last exchange of the previous run while the instances
+    /// that feed them are not initialised yet.
+    fn restore_input_starts(&mut self) {
+        self.ri_val.copy_from_slice(&self.ri_start);
+        self.ii_val.copy_from_slice(&self.ii_start);
+        self.bi_val.copy_from_slice(&self.bi_start);
+    }
+
     fn read_slot(&mut self, kind: Kind, vr: u32) -> usize {
         fn slot<T: Default>(vrs: &mut Vec<u32>, vals: &mut Vec<T>, vr: u32) -> usize {
             if let Some(i) = vrs.iter().position(|&v| v == vr) {
@@ -234,6 +247,8 @@ impl Node {
                     Some(crate::model_description::StartValue::Real(v)) => v,
                     _ => 0.0,
                 });
+                self.ri_start
+                    .push(*self.ri_val.last().expect("just pushed"));
                 self.ri_vr.len() - 1
             }
             Kind::Int => {
@@ -242,6 +257,8 @@ impl Node {
                     Some(crate::model_description::StartValue::Integer(v)) => v,
                     _ => 0,
                 });
+                self.ii_start
+                    .push(*self.ii_val.last().expect("just pushed"));
                 self.ii_vr.len() - 1
             }
             Kind::Bool => {
@@ -250,6 +267,8 @@ impl Node {
                     Some(crate::model_description::StartValue::Boolean(v)) => i32::from(v),
                     _ => 0,
                 });
+                self.bi_start
+                    .push(*self.bi_val.last().expect("just pushed"));
                 self.bi_vr.len() - 1
             }
         }
@@ -357,6 +376,9 @@ impl Simulation {
                 ii_val: Vec::new(),
                 bi_vr: Vec::new(),
                 bi_val: Vec::new(),
+                ri_start: Vec::new(),
+                ii_start: Vec::new(),
+                bi_start: Vec::new(),
             });
         }
 
@@ -770,6 +792,9 @@ impl Simulation {
             None => (0..self.nodes.len()).collect(),
         };
         let sequential = self.scenario.init_order.is_some();
+        for node in &mut self.nodes {
+            node.restore_input_starts();
+        }
         for &i in &init_seq {
             let node = &mut self.nodes[i];
             node.inst.set_error_time(Some(start));
