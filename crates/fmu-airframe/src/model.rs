@@ -9,7 +9,7 @@
 
 use environment::atmosphere::{self, AtmosphereState};
 use environment::runway::RunwayFrame;
-use environment::wgs84::{EarthModel, Geodetic};
+use environment::wgs84::{EarthModel, Ellipsoid, Geodetic};
 use environment::{Mat3, Vec3};
 
 use crate::aero::AeroInputs;
@@ -222,7 +222,13 @@ impl Airframe {
     /// Height of the ground-effect wing point above the runway plane over span (h/b);
     /// 10 (no ground effect) without a runway.
     pub fn h_over_b(&self, s: &RigidBodyState, cg: Vec3) -> f64 {
-        h_over_b(&self.aircraft, self.ground_frame(s.pos_ecef), s, cg)
+        h_over_b(
+            &self.aircraft,
+            &self.eom.earth.ellipsoid(),
+            self.ground_frame(s.pos_ecef),
+            s,
+            cg,
+        )
     }
 
     /// The runway frame the ground refers to at ECEF position `p` (m): the departure or the
@@ -392,13 +398,33 @@ fn flow_trig(ad: &AirData) -> [f64; 4] {
     }
 }
 
-fn h_over_b(ac: &Aircraft, runway: Option<&RunwayFrame>, s: &RigidBodyState, cg: Vec3) -> f64 {
+fn h_over_b(
+    ac: &Aircraft,
+    ellipsoid: &Ellipsoid,
+    runway: Option<&RunwayFrame>,
+    s: &RigidBodyState,
+    cg: Vec3,
+) -> f64 {
     match runway {
         None => 10.0,
         Some(f) => {
             let r = s.pos_ecef + s.q_eb.rotate(ac.wing_point - cg);
-            let h = RunwayFrame::height_above_plane(f.ecef_to_runway(r));
+            let h = ellipsoid.ecef_to_geodetic(r).h - f.runway.elevation;
             h / ac.aero.reference.span
+        }
+    }
+}
+
+/// [`h_over_b`] from air data already computed for the state: the wing point's height above
+/// the runway elevation (the height above the curved runway surface, not above the tangent
+/// plane at the threshold, which far from the runway lies kilometres above or below the
+/// aircraft), from the CG's geodetic height and the wing point's offset along the local down.
+fn h_over_b_air(ac: &Aircraft, runway: Option<&RunwayFrame>, ad: &AirData, cg: Vec3) -> f64 {
+    match runway {
+        None => 10.0,
+        Some(f) => {
+            let down = ad.c_bn.tmul_vec(ac.wing_point - cg).z;
+            (ad.pos.h - f.runway.elevation - down) / ac.aero.reference.span
         }
     }
 }
@@ -455,7 +481,7 @@ fn compute_loads(
         q_hat: hat[1],
         r_hat: hat[2],
         alpha_dot_hat: hat[3],
-        h_over_b: h_over_b(&af.aircraft, af.ground_frame(s.pos_ecef), s, m.cg),
+        h_over_b: h_over_b_air(&af.aircraft, af.ground_frame(s.pos_ecef), &ad, m.cg),
     };
     let coeffs = af.aircraft.aero.coefficients(&inputs);
     let (f, mo) = af
@@ -540,5 +566,37 @@ mod ground_frame_tests {
         // Only a departure runway.
         af.runway = None;
         assert_eq!(af.ground_frame(at(50.0, 8.6)), Some(&dep));
+    }
+
+    /// Far from the runway the tangent plane at its threshold is no ground: 390 km away it
+    /// lies 11.9 km above the ellipsoid. Heights refer to the curved surface.
+    #[test]
+    fn ground_heights_follow_the_curved_earth_far_from_the_runway() {
+        let ac = crate::aircraft::Aircraft::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../data/aircraft/a320"
+        )))
+        .expect("a320 data");
+        let mut af = Airframe::new(ac, EarthModel::default());
+        let dest = runway(50.0, 8.6);
+        af.runway = Some(dest);
+        // 3.5 deg of longitude east at 50 N: about 250 km; then 5.4 deg: about 390 km.
+        for dlon in [3.5_f64, 5.4] {
+            let g = Geodetic::new(50.0_f64.to_radians(), (8.6 + dlon).to_radians(), 12_000.0);
+            af.state.body = af
+                .eom
+                .state_from(g, Vec3::ZERO, (0.0, 0.0, 0.0), Vec3::ZERO);
+            let plane = dest.ecef_to_runway(af.state.body.pos_ecef).z;
+            let k = af.runway_kinematics().expect("runway");
+            assert!((k.pos.z + (12_000.0 - 110.0)).abs() < 1e-6, "{}", k.pos.z);
+            // The plane height would be kilometres off (and below zero at 390 km).
+            assert!(
+                (plane - k.pos.z).abs() > 4000.0,
+                "plane {plane}, curved {}",
+                k.pos.z
+            );
+            let hb = af.h_over_b(&af.state.body, Vec3::ZERO);
+            assert!(hb > 300.0, "h/b {hb}");
+        }
     }
 }

@@ -111,7 +111,12 @@ impl Airframe {
     pub fn runway_kinematics(&self) -> Option<RunwayKinematics> {
         let s = &self.state.body;
         let f = self.ground_frame(s.pos_ecef)?;
-        let pos = f.ecef_to_runway(s.pos_ecef);
+        let mut pos = f.ecef_to_runway(s.pos_ecef);
+        // x, y in the runway's tangent plane; z from the height above the runway elevation
+        // over the curved Earth: the plane departs from the surface by d²/2R (1.3 m at the
+        // end of a 4 km runway, 12 km at 390 km), so far from the runway a plane height would
+        // put a cruising aircraft on the ground.
+        pos.z = -(self.air_data(s).pos.h - f.runway.elevation);
         // C_b,rwy = C_be · C_erwy (C_re is ECEF → runway).
         let c_eb = s.q_eb.to_dcm();
         let c_b_rwy = f.c_re.mul_mat(&c_eb).transpose();

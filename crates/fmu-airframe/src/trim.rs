@@ -313,8 +313,17 @@ impl Airframe {
             .ground
             .map(|g| (g.cg_height, g.pitch))
             .unwrap_or((3.0, 0.0));
-        let p_e = runway.runway_to_ecef(Vec3::new(x, 0.0, -h));
-        let g = self.eom.earth.ellipsoid().ecef_to_geodetic(p_e);
+        // On the centreline at x, the CG `h` above the runway elevation over the curved
+        // surface (as the runway kinematics measure it): the tangent plane lies
+        // δ = d²/2R above the surface at x, so go δ further down its normal (the residual,
+        // δ·(1 − cos(d/R)), is below 1e-10 m on any runway).
+        let ell = self.eom.earth.ellipsoid();
+        let delta = ell
+            .ecef_to_geodetic(runway.runway_to_ecef(Vec3::new(x, 0.0, 0.0)))
+            .h
+            - runway.runway.elevation;
+        let p_e = runway.runway_to_ecef(Vec3::new(x, 0.0, delta - h));
+        let g = ell.ecef_to_geodetic(p_e);
         let mut s = self.eom.state_from(
             g,
             Vec3::ZERO,

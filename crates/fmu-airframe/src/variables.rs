@@ -468,7 +468,7 @@ pub const VARIABLES: &[VarSpec] = &[
         .no_feedthrough()
         .unit("m")
         .display("ft")
-        .describe("CG position in the runway frame, z (z down)"),
+        .describe("CG below the runway elevation (z down): minus the CG height above the runway elevation over the curved Earth"),
     VarSpec::real("kin.rwy.phi", vr::KIN_RWY_PHI)
         .output()
         .no_feedthrough()
@@ -715,7 +715,7 @@ pub const VARIABLES: &[VarSpec] = &[
         .no_feedthrough()
         .unit("m")
         .display("ft")
-        .describe("Radio altitude: gear height above the runway plane (CG height minus the on-ground CG height)"),
+        .describe("Radio altitude: gear height above the runway elevation over the curved Earth (CG height minus the on-ground CG height)"),
     VarSpec::real("ils.loc_dev", vr::ILS_LOC_DEV)
         .output()
         .no_feedthrough()
