@@ -217,6 +217,9 @@ pub struct GearSet {
     pub runway: RunwayCondition,
     /// Anti-skid model (parameter).
     pub anti_skid: AntiSkid,
+    /// Take one step instead of the sub-steps while the gear is free in the air (see
+    /// [`GearSet::step`]); off only to check that the shortcut changes nothing.
+    pub free_air_shortcut: bool,
     legs: [Leg; LEGS],
     out: GearOutputs,
     time: f64,
@@ -248,6 +251,7 @@ impl GearSet {
             data,
             runway: RunwayCondition::dry(),
             anti_skid: AntiSkid::FullyModulating,
+            free_air_shortcut: true,
             legs: [Leg::default(); LEGS],
             out: GearOutputs::default(),
             time: 0.0,
@@ -299,7 +303,13 @@ impl GearSet {
             return &self.out;
         }
         let substep = self.data.common.substep;
-        let n = ((dt / substep).ceil() as usize).max(1);
+        // Free in the air: the sub-steps would only repeat the free state (A-stable strut
+        // step at rest on its extension stop, wheels off the ground), so one step does it.
+        let n = if self.free_air_shortcut && self.free_in_air(inputs, dt) {
+            1
+        } else {
+            ((dt / substep).ceil() as usize).max(1)
+        };
         let h = dt / n as f64;
         let kin = inputs.kin;
         let mut euler = kin.euler;
@@ -342,6 +352,26 @@ impl GearSet {
         };
         self.time += dt;
         &self.out
+    }
+
+    /// True when no tyre can reach the runway during a step of `dt` from `inputs` and every
+    /// strut rests on its extension stop (stroke rate below 0.1 mm/s): the gear is up, or each
+    /// tyre bottom at full extension is higher above the runway than the CG's descent plus the
+    /// leg's rotation speed over the step allow, with 0.5 m to spare.
+    fn free_in_air(&self, inputs: &GearInputs, dt: f64) -> bool {
+        if !inputs.gear_down {
+            return true;
+        }
+        let kin = &inputs.kin;
+        let c = Dcm::from_euler(kin.euler[0], kin.euler[1], kin.euler[2]);
+        let sink = c.to_runway(kin.vel)[2].max(0.0);
+        (0..LEGS).all(|i| {
+            let r = sub(self.data.legs[i].position, kin.cg);
+            let h0 = -add(kin.pos, c.to_runway(r))[2];
+            let w = cross(kin.rates, r);
+            let swing = dot(w, w).sqrt();
+            self.legs[i].strut.v.abs() < 1e-4 && h0 > (sink + swing) * dt + 0.5
+        })
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -440,7 +440,14 @@ struct Drop {
 /// pitch 4° nose up so the mains touch first, lift = weight until touchdown, then the lift decays to
 /// zero over 1 s (ground spoilers) [E].
 fn drop_test(h: f64, sink: f64) -> Drop {
+    drop_from(h, sink, 0.05, true)
+}
+
+/// [`drop_test`] from `gap` (m) above the first main-gear contact, with or without the gear's
+/// free-air shortcut.
+fn drop_from(h: f64, sink: f64, gap: f64, shortcut: bool) -> Drop {
     let mut rig = Rig::new(h);
+    rig.gear.free_air_shortcut = shortcut;
     let theta = 4f64.to_radians();
     let u = 69.0;
     rig.body.euler = [0.0, theta, 0.0];
@@ -450,7 +457,7 @@ fn drop_test(h: f64, sink: f64) -> Drop {
     let d = rig.gear.data().legs[LEFT];
     let r = [d.position[0] - CG[0], 0.0, d.position[2] - CG[2]];
     let zc = c.to_runway(r)[2];
-    rig.body.pos = [0.0, 0.0, -zc - 0.05];
+    rig.body.pos = [0.0, 0.0, -zc - gap];
     rig.lift = MASS * G;
     rig.aero_damping = true;
     let mut touch: Option<f64> = None;
@@ -458,7 +465,7 @@ fn drop_test(h: f64, sink: f64) -> Drop {
     let mut max_s = [0.0f64; 3];
     let mut lift_off = false;
     let mut peak_nz: f64 = 0.0;
-    let t_end = 4.0;
+    let t_end = 4.0 + gap / sink;
     while rig.t < t_end {
         rig.step();
         let o = *rig.gear.outputs();
@@ -509,6 +516,33 @@ fn three_metre_per_second_drop_without_bounce() {
         "nose strut bottomed"
     );
     assert!((d.peak_strut[1] - d.peak_strut[2]).abs() < 1e-6 * d.peak_strut[1]);
+}
+
+/// The free-air shortcut (one step instead of 20 sub-steps while no tyre can reach the runway)
+/// changes nothing that matters: a 3 m/s landing from 3 m above the contact gives the same peak
+/// loads and strokes as the sub-stepped gear.
+#[test]
+fn free_air_shortcut_leaves_the_landing_unchanged() {
+    let a = drop_from(0.01, 3.0, 3.0, true);
+    let b = drop_from(0.01, 3.0, 3.0, false);
+    for i in 0..3 {
+        let dp = (a.peak_strut[i] - b.peak_strut[i]).abs() / b.peak_strut[i];
+        let ds = (a.max_stroke[i] - b.max_stroke[i]).abs();
+        println!("leg {i}: peak strut load {dp:.2e} relative, max stroke {ds:.2e} m apart");
+        assert!(
+            dp < 1e-3,
+            "leg {i}: peak load {} vs {}",
+            a.peak_strut[i],
+            b.peak_strut[i]
+        );
+        assert!(
+            ds < 1e-3,
+            "leg {i}: stroke {} vs {}",
+            a.max_stroke[i],
+            b.max_stroke[i]
+        );
+    }
+    assert!((a.peak_nz - b.peak_nz).abs() < 1e-3 * b.peak_nz);
 }
 
 #[test]
