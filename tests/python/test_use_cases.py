@@ -140,9 +140,12 @@ def test_city_pair_flies_every_phase_of_table_1(city_pair):
     assert m["finished"]
     # Paper §4.1: the flight states of the mission in order.
     assert is_subsequence(["RU", "TA", "TO", "CL", "CR", "DE", "AP", "LD", "TA"], states(s))
-    # The metric's rollout deviation includes the taxi-in beyond the runway end; the
-    # rollout on the runway is checked from the CSV below.
-    check_landing(m, rollout=False)
+    check_landing(m)
+    # Ends stopped on the destination runway: the taxi-in runs along the runway (there is
+    # no taxiway network) and stops 150 m before its end.
+    assert 0.0 < m["stop_distance_from_threshold_m"] < 4000.0
+    assert abs(m["final_lateral_offset_m"]) < 5.0
+    assert m["final_ground_speed_mps"] < 0.1
     # Cruise at FL390 / M 0.78 tracked closely (the aircraft is near its ceiling there).
     assert m["max_cruise_altitude_error_ft"] < 300.0
     assert m["max_cruise_speed_error_kt"] < 5.0

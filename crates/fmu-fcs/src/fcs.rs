@@ -269,6 +269,11 @@ pub fn cas_limit(h_p: f64, dist_thr: f64, v_app: f64) -> f64 {
     en_route.min((v_app * v_app + 2.0 * APP_DECEL * d).sqrt())
 }
 
+/// Taxi-in: distance before the runway end at which the aircraft stops (m), and the
+/// deceleration the approach to that point plans with (m/s²).
+const TAXI_END_MARGIN: f64 = 150.0;
+const TAXI_DECEL: f64 = 0.5;
+
 /// Run-time state of the FCS (everything that a snapshot must restore).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct FcsState {
@@ -568,6 +573,13 @@ impl Fcs {
                 let v_c = if st.sm.landed && (t_ref >= traj.end_time - 1e-6 || !self.params.taxi_in)
                 {
                     0.0
+                } else if st.sm.landed {
+                    // Taxi in along the runway (there is no taxiway network): the speed
+                    // is limited so that the aircraft stops TAXI_END_MARGIN before the
+                    // runway end, where the mission then finishes.
+                    let remaining = rw.length + dist_thr - TAXI_END_MARGIN;
+                    rf.v.min(15.0)
+                        .min((2.0 * TAXI_DECEL * remaining.max(0.0)).sqrt())
                 } else {
                     rf.v.min(15.0)
                 };
