@@ -982,9 +982,12 @@ pub const VARIABLES: &[VarSpec] = &[
         .unit("m")
         .display("ft")
         .describe("At-rest mode: distance of the CG from the threshold along the centreline"),
+    // 20 ms: one RK4 step per 20 ms communication step reproduces an elevator doublet's
+    // short-period response to 0.1 % of its size against a 1 ms reference, and a trimmed
+    // cruise to 1e-5 deg (tests/solver_step.rs); the NESC scenarios set 5 ms.
     VarSpec::real("solver.dt", vr::SOLVER_DT)
         .parameter()
-        .start_real(0.005)
+        .start_real(0.02)
         .range(1e-05, 0.1)
         .unit("s")
         .describe("Largest internal RK4 step; each communication step is split into equal substeps no longer than this"),

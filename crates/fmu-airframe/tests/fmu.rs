@@ -105,6 +105,7 @@ fn nesc_01_through_fmu_matches_physics() {
     h.set_real("init.lon", 0.0).unwrap();
     h.set_real("init.alt", 30_000.0 * FT).unwrap();
     h.set_real("init.mass", 0.0).unwrap();
+    h.set_real("solver.dt", 0.005).unwrap(); // 20 RK4 steps per 0.1 s, as af.step below
     h.init(0.0, Some(30.0)).unwrap();
 
     let mut af = Airframe::new(
