@@ -6,7 +6,8 @@
 //! - `bench`: criterion benchmarks, use-case real-time factors, peak memory of the mission;
 //! - `plot <scenario>`: figures of `out/<scenario>.csv` (also `run <scenario> --plot`);
 //! - `sweep <scenario> <doe.csv>`: one run per DOE row, in parallel, one summary table;
-//! - `soak`: Valgrind memcheck, 1,000 runs of 10 s per FMU;
+//! - `soak`: Valgrind memcheck, 1,000 runs of 10 s per FMU; then 20 city-pair missions back to
+//!   back in one process (bit-identical, flat memory);
 //! - `docs`: regenerate `docs/variables/<Name>.md` from the variable tables.
 
 mod bench;
@@ -25,7 +26,7 @@ use std::process::ExitCode;
 
 fn usage() -> ExitCode {
     eprintln!(
-        "usage: cargo xtask <package [name] | test | run <scenario> [--plot] | plot <scenario> | sweep <scenario> <doe.csv> | bench>"
+        "usage: cargo xtask <package [name] | test | run <scenario> [--plot] | plot <scenario> | sweep <scenario> <doe.csv> | bench | soak [--missions-only]>"
     );
     ExitCode::from(2)
 }
@@ -41,7 +42,12 @@ fn main() -> ExitCode {
         Some("plot") => plot::plot_cli(&args[1..]),
         Some("sweep") => sweep::sweep_cli(&args[1..]),
         Some("bench") => bench::bench_cli(&args[1..]),
-        Some("soak") => package::package(None).and_then(|_| soak::memcheck(1000, 10.0)),
+        Some("soak") if args.get(1).map(String::as_str) == Some("--missions-only") => {
+            package::package(None).and_then(|_| soak::missions(20))
+        }
+        Some("soak") => package::package(None)
+            .and_then(|_| soak::memcheck(1000, 10.0))
+            .and_then(|_| soak::missions(20)),
         Some("header") => {
             let out = package::target_dir()
                 .join("include")

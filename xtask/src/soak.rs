@@ -81,3 +81,69 @@ pub fn memcheck(count: usize, seconds: f64) -> Result<(), String> {
     }
     Ok(())
 }
+
+/// Long run: the gate-to-gate `city-pair` mission `n` times back to back in this process, on
+/// one `Simulation` (each run resets the four instances): every run's series must equal the
+/// first bit for bit, and the resident memory must not grow from the second run on (4 MB of
+/// allocator slack allowed). Part of `cargo xtask soak`; `tests/tests/determinism.rs` does
+/// the same with the rejected take-off in `cargo xtask test`.
+pub fn missions(n: usize) -> Result<(), String> {
+    let path = crate::run::scenario_path("city-pair");
+    let sc = master::Scenario::load(&path).map_err(|e| e.to_string())?;
+    let base = target_dir().join("master-work").join("soak-missions");
+    let mut sim = master::Simulation::new(&sc, base.join("work")).map_err(|e| e.to_string())?;
+    let opts = master::RunOptions {
+        progress: Some(false),
+        ..Default::default()
+    };
+    let out = base.join("out");
+    let first = sim.run(&out, &opts).map_err(|e| e.to_string())?;
+    let rss = || -> u64 {
+        std::fs::read_to_string("/proc/self/status")
+            .unwrap_or_default()
+            .lines()
+            .find_map(|l| l.strip_prefix("VmRSS:"))
+            .and_then(|v| v.split_whitespace().next()?.parse().ok())
+            .unwrap_or(0)
+    };
+    println!(
+        "mission 1/{n}: {:?} after {:.1} s simulated, {:.1} s wall, RSS {} kB",
+        first.status,
+        first.sim_time_s,
+        first.wall_time_s,
+        rss()
+    );
+    let mut rss_2 = 0;
+    for k in 2..=n {
+        let r = sim
+            .run(&out, &opts)
+            .map_err(|e| format!("mission {k}: {e}"))?;
+        let same = r.series.time.len() == first.series.time.len()
+            && r.series.data.len() == first.series.data.len()
+            && r.series
+                .time
+                .iter()
+                .zip(&first.series.time)
+                .chain(r.series.data.iter().zip(&first.series.data))
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        let now = rss();
+        if k == 2 {
+            rss_2 = now;
+        }
+        println!(
+            "mission {k}/{n}: {} rows, identical: {same}, {:.1} s wall, RSS {now} kB",
+            r.series.time.len(),
+            r.wall_time_s
+        );
+        if !same {
+            return Err(format!("mission {k} differs from mission 1"));
+        }
+        if now > rss_2 + 4096 {
+            return Err(format!(
+                "memory grew from {rss_2} kB (mission 2) to {now} kB (mission {k})"
+            ));
+        }
+    }
+    println!("{n} city-pair missions: bit-identical, RSS flat at {rss_2} kB");
+    Ok(())
+}
