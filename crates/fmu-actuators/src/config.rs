@@ -615,7 +615,7 @@ mod tests {
         let e = parse_err(&t);
         assert_eq!(e.field, "leed", "{e}");
         assert_eq!(e.line, line_of(&t, "leed"));
-        let t = text().replacen("max_substep = 2.5e-5", "", 1);
+        let t = text().replacen("max_substep = 1.0e-4", "", 1);
         let e = parse_err(&t);
         assert_eq!(e.field, "max_substep", "{e}");
     }

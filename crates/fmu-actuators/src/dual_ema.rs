@@ -6,10 +6,21 @@
 //! through [`crate::force_fight::Lane2Modifier`]. Per sub-step: rod forces
 //! from the current state, both EMAs (controller + plant) and the surface are
 //! advanced with the same forces, so the action and reaction match.
+//!
+//! Per-sub-step work is kept to arithmetic: the constants of a sub-step size
+//! (including the current-loop transition matrices of [`crate::motor`]) are
+//! cached per sub-step size; sin δ and cos δ of the station deflections are
+//! evaluated once per communication step and then rotated by each sub-step's
+//! increment Δδ (|Δδ| ≤ |δ̇|·h ≈ 2e-4 rad; sin Δδ, cos Δδ by their series to
+//! Δδ⁵, exact to rounding for |Δδ| ≤ 2e-3, `sin_cos` beyond); the nut command
+//! r·sin δ_c of the linear command ramp is rotated by the constant ramp
+//! increment the same way.
 #![forbid(unsafe_code)]
 
 use crate::ema::{Ema, EmaParams, EmaStepConsts};
-use crate::flexible_aileron::{FlexibleAileron, HingeLoad, HingeParams, StructureParams};
+use crate::flexible_aileron::{
+    FlexibleAileron, HingeLoad, HingeParams, StructureParams, SurfaceStep,
+};
 use crate::force_fight::{ForceFightParams, Lane2Modifier};
 
 /// Parameters of a dual-EMA surface.
@@ -74,10 +85,81 @@ snapshot::impl_snapshot!(FlexOutputs {
     effective_deflection
 });
 
+/// sin δ and cos δ of an angle δ, carried along small increments.
+#[derive(Debug, Clone, Copy)]
+struct SinCos {
+    sin: f64,
+    cos: f64,
+}
+
+impl SinCos {
+    fn new(angle: f64) -> Self {
+        let (sin, cos) = angle.sin_cos();
+        Self { sin, cos }
+    }
+
+    /// Rotate by the increment `d` (rad, |d| ≤ [`SinCos::SERIES_LIMIT`]):
+    /// sin d = d − d³/6 + d⁵/120, cos d = 1 − d²/2 + d⁴/24 (remainders
+    /// d⁷/5040 < 3e-23 and d⁶/720 < 9e-20).
+    #[inline]
+    fn rotate(&mut self, d: f64) {
+        let d2 = d * d;
+        let sd = d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+        let cd = 1.0 - d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0));
+        (self.sin, self.cos) = (self.sin * cd + self.cos * sd, self.cos * cd - self.sin * sd);
+    }
+
+    /// Largest increment advanced by the series, rad (20 rad/s at h = 100 µs).
+    const SERIES_LIMIT: f64 = 2e-3;
+
+    /// Move from the angle `from` to `to` (rad): a rotation for a small
+    /// increment, `sin_cos` otherwise.
+    #[inline]
+    fn advance(&mut self, from: f64, to: f64) {
+        let d = to - from;
+        if d.abs() <= Self::SERIES_LIMIT {
+            self.rotate(d);
+        } else {
+            *self = Self::new(to);
+        }
+    }
+}
+
+/// The sub-step constants of the last sub-step size: derived data, not state
+/// (not in the snapshot, and ignored by `==`).
+#[derive(Debug, Clone, Default)]
+struct StepCache(Option<(EmaParams, EmaStepConsts)>);
+
+impl PartialEq for StepCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl StepCache {
+    /// The constants of `p` for the sub-step `h`, computed on a change only.
+    /// A master's communication step t_{k+1} − t_k carries the rounding of
+    /// t_k (relative to a 10 ms step: ≈ 3e-12 at 150 s, 2e-10 after 3 h), so
+    /// a sub-step within 1e-9 relative reuses the cached constants with their
+    /// own h (the sub-steps are then up to 1e-9 relative longer or shorter
+    /// than dt/n, far below any modelling error; time itself is kept from dt).
+    fn get(&mut self, p: &EmaParams, h: f64) -> EmaStepConsts {
+        match &self.0 {
+            Some((q, k)) if (k.h - h).abs() <= 1e-9 * h && q == p => *k,
+            _ => {
+                let k = EmaStepConsts::new(p, h);
+                self.0 = Some((*p, k));
+                k
+            }
+        }
+    }
+}
+
 /// Constants of the dual-EMA sub-steps of one communication step.
 #[derive(Debug, Clone, Copy)]
 struct SubstepConsts {
     ema: EmaStepConsts,
+    surface: SurfaceStep,
     hinge: HingeLoad,
     /// Nut positions of the up and down stops r·sin δ_stop, m.
     x_up: f64,
@@ -97,6 +179,8 @@ pub struct DualEmaSurface {
     pub lane2: Lane2Modifier,
     /// Rod forces of the last sub-step, N.
     force: [f64; 2],
+    /// Sub-step constants of the last sub-step size.
+    cache: StepCache,
 }
 snapshot::impl_snapshot!(DualEmaSurface {
     ema,
@@ -114,6 +198,7 @@ impl DualEmaSurface {
             surface: FlexibleAileron::default(),
             lane2: Lane2Modifier::new(max_delay),
             force: [0.0; 2],
+            cache: StepCache::default(),
         };
         s.trim(0.0, 0.0, 0.0, 0.0);
         s
@@ -178,40 +263,17 @@ impl DualEmaSurface {
         self.lane2.trim(t0, xc);
     }
 
-    /// Advance by one sub-step `h` at time `t` (start of the sub-step).
+    /// Advance by one sub-step `h` at time `t` (start of the sub-step), the
+    /// command `cmd` (rad) held: [`DualEmaSurface::advance`] with `n` = 1.
     pub fn step(&mut self, cmd: f64, qbar: f64, mach: f64, t: f64, ff: &ForceFightParams, h: f64) {
-        let p = &self.params;
-        let r = p.structure.arm;
-        let xc = self.nut_command(cmd);
-        let x_up = r * p.structure.stop_up.sin();
-        let x_down = r * p.structure.stop_down.sin();
-        let c2 = self
-            .lane2
-            .command(ff, t, xc, self.ema[1].position(), x_up, x_down);
-        if c2.jam && !self.ema[1].is_jammed() {
-            self.ema[1].jam();
-        }
-        for i in 0..2 {
-            let (xa, va) = self.surface.attachment(i, r);
-            self.force[i] = self.ema[i].rod_force(xa, va);
-        }
-        self.ema[0].step(xc, self.force[0], h);
-        self.ema[1].step(c2.x_cmd, self.force[1], h);
-        self.surface.step(
-            &self.params.structure,
-            &self.params.hinge,
-            self.force,
-            qbar,
-            mach,
-            h,
-        );
+        self.advance(cmd, cmd, qbar, mach, t, ff, h, 1);
     }
 
     /// Advance `n` sub-steps of `h` from the time `t0` (s), the command ramping
     /// linearly from `cmd0` to `cmd1` (rad; sub-step k uses
-    /// cmd0 + (cmd1 − cmd0)·(k + 1)/n). Equivalent to `n` calls of
-    /// [`DualEmaSurface::step`] (bit-identical) with everything that depends
-    /// only on the parameters, h, q̄ and Mach computed once.
+    /// cmd0 + (cmd1 − cmd0)·(k + 1)/n), with everything that depends only on
+    /// the parameters, h, q̄ and Mach computed once and the lever and command
+    /// sines carried by rotation (module docs).
     #[allow(clippy::too_many_arguments)]
     pub fn advance(
         &mut self,
@@ -225,49 +287,80 @@ impl DualEmaSurface {
         n: u64,
     ) {
         let p = self.params;
+        let ema = self.cache.get(&p.ema, h);
         let k = SubstepConsts {
-            ema: EmaStepConsts::new(&p.ema, h),
+            ema,
+            surface: SurfaceStep::new(&p.structure, ema.h),
             hinge: p.hinge.load(qbar, mach),
             x_up: p.structure.arm * p.structure.stop_up.sin(),
             x_down: p.structure.arm * p.structure.stop_down.sin(),
         };
+        let mut lever = [
+            SinCos::new(self.surface.delta[0]),
+            SinCos::new(self.surface.delta[1]),
+        ];
+        // Inside the command limits the whole ramp is (convexity), and
+        // sin c_k follows from sin c_0 by rotating with the constant increment.
+        let within = |c: f64| c >= p.min && c <= p.max;
+        let mut ramp = (within(cmd0) && within(cmd1))
+            .then(|| (SinCos::new(cmd0), SinCos::new((cmd1 - cmd0) / n as f64)));
         for j in 0..n {
             let t = t0 + j as f64 * h;
-            let frac = (j + 1) as f64 / n as f64;
-            let c = cmd0 + (cmd1 - cmd0) * frac;
-            self.substep(c, t, ff, &k);
+            let xc = match &mut ramp {
+                Some((c, inc)) => {
+                    (c.sin, c.cos) = (
+                        c.sin * inc.cos + c.cos * inc.sin,
+                        c.cos * inc.cos - c.sin * inc.sin,
+                    );
+                    p.structure.arm * c.sin
+                }
+                None => {
+                    let frac = (j + 1) as f64 / n as f64;
+                    self.nut_command(cmd0 + (cmd1 - cmd0) * frac)
+                }
+            };
+            self.substep(xc, t, ff, &k, &mut lever);
         }
     }
 
     #[inline]
-    fn substep(&mut self, cmd: f64, t: f64, ff: &ForceFightParams, k: &SubstepConsts) {
+    fn substep(
+        &mut self,
+        xc: f64,
+        t: f64,
+        ff: &ForceFightParams,
+        k: &SubstepConsts,
+        lever: &mut [SinCos; 2],
+    ) {
         let r = self.params.structure.arm;
-        let xc = self.nut_command(cmd);
         let c2 = self
             .lane2
             .command(ff, t, xc, self.ema[1].position(), k.x_up, k.x_down);
         if c2.jam && !self.ema[1].is_jammed() {
             self.ema[1].jam();
         }
-        // Lever geometry: one sin/cos per station, the cosine reused for the
-        // rod moment of the surface step (same δ: the surface moves after).
-        let mut cos_delta = [0.0; 2];
-        for (i, cos) in cos_delta.iter_mut().enumerate() {
-            let (sd, cd) = self.surface.delta[i].sin_cos();
-            *cos = cd;
-            let (xa, va) = (r * sd, r * cd * self.surface.rate[i]);
+        // Lever geometry x_att = r·sin δ, v_att = r·cos δ·δ̇; the cosine is
+        // reused for the rod moment of the surface step (same δ: the surface
+        // moves after).
+        let cos_delta = [lever[0].cos, lever[1].cos];
+        for (i, sc) in lever.iter().enumerate() {
+            let (xa, va) = (r * sc.sin, r * sc.cos * self.surface.rate[i]);
             self.force[i] = self.ema[i].rod_force_with(xa, va, k.ema.rho);
         }
         self.ema[0].step_with(xc, self.force[0], &k.ema);
         self.ema[1].step_with(c2.x_cmd, self.force[1], &k.ema);
+        let before = self.surface.delta;
         self.surface.step_with(
             &self.params.structure,
             &self.params.hinge,
             &k.hinge,
             self.force,
             cos_delta,
-            k.ema.h,
+            &k.surface,
         );
+        for (i, sc) in lever.iter_mut().enumerate() {
+            sc.advance(before[i], self.surface.delta[i]);
+        }
     }
 
     /// Effective deflection: hinge-share weighted mean of the stations, rad.
@@ -276,13 +369,21 @@ impl DualEmaSurface {
         (s[0] * self.surface.delta[0] + s[1] * self.surface.delta[1]) / (s[0] + s[1])
     }
 
-    /// Outputs of EMA `i` (0 or 1).
+    /// Rod force of EMA `i` (N) from the present state (the end of the last
+    /// sub-step; the sub-steps use the force at their start).
+    pub fn rod_force(&self, i: usize) -> f64 {
+        let (xa, va) = self.surface.attachment(i, self.params.structure.arm);
+        self.ema[i].rod_force(xa, va)
+    }
+
+    /// Outputs of EMA `i` (0 or 1), at the present state.
     pub fn ema_outputs(&self, i: usize) -> EmaOutputs {
         let e = &self.ema[i];
+        let force = self.rod_force(i);
         EmaOutputs {
-            force: self.force[i],
+            force,
             motor_torque: e.motor_torque(),
-            hinge_torque: self.params.structure.arm * self.surface.delta[i].cos() * self.force[i],
+            hinge_torque: self.params.structure.arm * self.surface.delta[i].cos() * force,
             current: e.current(),
             voltage: e.voltage(),
             position: e.position(),
@@ -298,5 +399,33 @@ impl DualEmaSurface {
             station_rate: self.surface.rate,
             effective_deflection: self.effective_deflection(),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::ActuatorConfig;
+    use crate::system::SurfaceConfig;
+
+    #[test]
+    fn step_constants_are_reused_when_the_step_jitters_in_its_last_bits() {
+        let cfg = ActuatorConfig::load_default().unwrap();
+        let SurfaceConfig::DualEma(p) = cfg.surfaces[3] else {
+            panic!("right aileron is a dual EMA in the data file")
+        };
+        let mut s = DualEmaSurface::new(p, 0.2);
+        let ff = ForceFightParams::default();
+        let h: f64 = 1e-4;
+        s.advance(0.0, 0.01, 4000.0, 0.3, 0.0, &ff, h, 100);
+        let cached = s.cache.0.map(|(_, k)| k.h.to_bits());
+        // A communication step off by the rounding of t after 3 h of a
+        // master's clock (t_{k+1} − t_k: ≈ 2e-10 relative, 2e6 ulps of h).
+        let jittered = h * (1.0 + 2e-10);
+        s.advance(0.01, 0.02, 4000.0, 0.3, 0.01, &ff, jittered, 100);
+        assert_eq!(s.cache.0.map(|(_, k)| k.h.to_bits()), cached);
+        // A real change of the sub-step recomputes.
+        s.advance(0.02, 0.02, 4000.0, 0.3, 0.02, &ff, 5e-5, 200);
+        assert_eq!(s.cache.0.map(|(_, k)| k.h), Some(5e-5));
     }
 }

@@ -18,10 +18,20 @@
 //!   bandwidth, v_max the rate limit;
 //! * speed PI: i_cmd = sat(K_ps·e_ω + ∫K_is·e_ω, ±I_max);
 //! * current PI with back-EMF feed-forward: u = sat(K_pi·e_i + ∫K_ii·e_i + K_e·ω, ±U_dc).
+//!
+//! Numerics per sub-step h ([`Ema::step_with`]): the position and speed loops
+//! are sampled at the start of the sub-step (i_cmd held over it; the speed
+//! loop at ω_s = 2π·60 rad/s has ω_s·h = 0.038 at h = 100 µs); the current
+//! loop, the voltage limit and the winding are integrated exactly for the held
+//! i_cmd and ω ([`crate::motor`]), so the 2π·1 kHz current loop no longer
+//! limits h. A sub-step in which the voltage limit engages or releases is
+//! re-run as [`SATURATION_PIECES`] exact pieces, each in the mode found at its
+//! start (piecewise-exact; switching instant resolved to h/8). The rotor takes
+//! the mean current of the sub-step and is advanced with semi-implicit Euler.
 #![forbid(unsafe_code)]
 
 use crate::ball_screw::BallScrewParams;
-use crate::motor::{Motor, MotorParams};
+use crate::motor::{CurrentLoopStep, Motor, MotorParams};
 
 /// Rod (actuator + attachment) compliance.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,8 +103,13 @@ snapshot::impl_snapshot!(EmaController {
     current_int
 });
 
+/// Number of equal pieces into which a sub-step is split when the voltage
+/// limit engages or releases within it (the switching instant is resolved to
+/// h/8; see [`Ema::step_with`]).
+pub const SATURATION_PIECES: u32 = 8;
+
 /// Quantities of an EMA sub-step that depend only on the parameters and the
-/// sub-step `h` (computed once per communication step, not per sub-step).
+/// sub-step `h` (computed once per sub-step size, not per sub-step).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EmaStepConsts {
     /// Sub-step h, s.
@@ -103,29 +118,36 @@ pub struct EmaStepConsts {
     pub rho: f64,
     /// Motor speed limit v_max/ρ, rad/s.
     pub w_max: f64,
-    /// Rotor + gear inertia, kg·m².
-    pub inertia: f64,
+    /// Position gain at the motor K_x/ρ, rad/(s·m).
+    pub kx_over_rho: f64,
+    /// h over the rotor + gear inertia, s/(kg·m²).
+    pub h_over_inertia: f64,
     /// Load-proportional friction coefficient when driving, 1/η_d − 1.
     pub mu_drive: f64,
     /// Load-proportional friction coefficient when back-driven, 1 − η_b.
     pub mu_back: f64,
-    /// Electrical decay factor exp(−R·h/L).
-    pub decay: f64,
+    /// Exact current-loop and winding transition over h.
+    pub current: CurrentLoopStep,
+    /// The same over h/[`SATURATION_PIECES`] (sub-steps in which the voltage
+    /// limit engages or releases).
+    pub piece: CurrentLoopStep,
 }
 
 impl EmaStepConsts {
-    /// The constants of `p` for the sub-step `h` (the same expressions as the
-    /// per-call versions, so results are bit-identical).
+    /// The constants of `p` for the sub-step `h`.
     pub fn new(p: &EmaParams, h: f64) -> Self {
         let rho = p.screw.ratio();
+        let (kp, ki) = (p.controller.current_kp, p.controller.current_ki);
         Self {
             h,
             rho,
             w_max: p.controller.max_speed / rho,
-            inertia: p.inertia(),
+            kx_over_rho: p.controller.position_gain / rho,
+            h_over_inertia: h / p.inertia(),
             mu_drive: 1.0 / p.screw.efficiency - 1.0,
             mu_back: 1.0 - p.screw.backdrive_efficiency,
-            decay: p.motor.decay(h),
+            current: CurrentLoopStep::new(&p.motor, kp, ki, h),
+            piece: CurrentLoopStep::new(&p.motor, kp, ki, h / f64::from(SATURATION_PIECES)),
         }
     }
 }
@@ -247,75 +269,126 @@ impl Ema {
         r.stiffness * (self.x - x_att) + r.damping * (rho * self.omega - v_att)
     }
 
-    /// Cascaded controller: terminal voltage (V) for the nut command `x_cmd`
-    /// (m); updates the integrators over `h`.
-    pub fn control(&mut self, x_cmd: f64, h: f64) -> f64 {
-        let k = EmaStepConsts::new(&self.params, h);
-        self.control_with(x_cmd, &k)
-    }
-
-    /// [`Ema::control`] with the sub-step constants precomputed.
-    #[inline]
-    pub fn control_with(&mut self, x_cmd: f64, k: &EmaStepConsts) -> f64 {
-        let h = k.h;
+    /// Speed-loop output: the current command i_c (A) for the nut command
+    /// `x_cmd` (m), sampled at the start of the sub-step; updates the speed
+    /// integrator over `k.h` (conditional integration).
+    #[inline(always)]
+    fn current_command(&mut self, x_cmd: f64, k: &EmaStepConsts) -> f64 {
         let p = &self.params;
         let c = &p.controller;
-        let m = &p.motor;
-        let rho = k.rho;
+        let i_max = p.motor.current_limit;
         // Position loop.
-        let w_max = k.w_max;
-        let w_cmd = (c.position_gain * (x_cmd - self.x) / rho).clamp(-w_max, w_max);
+        let w_cmd = (k.kx_over_rho * (x_cmd - self.x)).clamp(-k.w_max, k.w_max);
         // Speed loop with conditional integration.
         let e_w = w_cmd - self.omega;
         let i_un = c.speed_kp * e_w + self.ctrl.speed_int;
-        let i_cmd = i_un.clamp(-m.current_limit, m.current_limit);
+        let i_cmd = i_un.clamp(-i_max, i_max);
         if i_un == i_cmd || (i_un > i_cmd) != (e_w > 0.0) {
-            self.ctrl.speed_int += c.speed_ki * e_w * h;
+            self.ctrl.speed_int += c.speed_ki * e_w * k.h;
         }
-        self.ctrl.speed_int = self.ctrl.speed_int.clamp(-m.current_limit, m.current_limit);
-        // Current loop with back-EMF feed-forward and conditional integration.
-        let e_i = i_cmd - self.motor.current;
-        let u_un = c.current_kp * e_i + self.ctrl.current_int + m.back_emf_constant * self.omega;
-        let u = u_un.clamp(-m.voltage_limit, m.voltage_limit);
-        if u_un == u || (u_un > u) != (e_i > 0.0) {
-            self.ctrl.current_int += c.current_ki * e_i * h;
+        self.ctrl.speed_int = self.ctrl.speed_int.clamp(-i_max, i_max);
+        i_cmd
+    }
+
+    /// One exact piece of the current loop over `t.h` for the held current
+    /// command `i_cmd` and rotor speed, in the voltage mode (linear or
+    /// saturated) found at its start. Returns the mean current over the piece
+    /// and whether the mode at its end differs from the mode at its start.
+    #[inline(always)]
+    fn current_piece(&mut self, i_cmd: f64, t: &CurrentLoopStep) -> (f64, bool) {
+        let p = &self.params;
+        let m = &p.motor;
+        let (kp, ki) = (p.controller.current_kp, p.controller.current_ki);
+        let (r, u_max) = (m.resistance, m.voltage_limit);
+        let i0 = self.motor.current;
+        let z0 = self.ctrl.current_int;
+        let ff = m.back_emf_constant * self.omega;
+        let e0 = i_cmd - i0;
+        let u_un = kp * e0 + z0 + ff;
+        let saturated = u_un.abs() > u_max;
+        let (i1, z1, i_mean) = if !saturated {
+            // Linear loop: (ε, ζ) = (i − i_c, z − R·i_c) through Φ, Ψ.
+            let (e, zeta) = (-e0, z0 - r * i_cmd);
+            (
+                i_cmd + t.phi[0][0] * e + t.phi[0][1] * zeta,
+                r * i_cmd + t.phi[1][0] * e + t.phi[1][1] * zeta,
+                i_cmd + t.psi[0][0] * e + t.psi[0][1] * zeta,
+            )
+        } else {
+            // Voltage held at ±U_dc: open-loop winding; the integrator only
+            // unwinds (conditional integration, decided at the start).
+            let u = u_max.copysign(u_un);
+            let i_ss = (u - ff) / r;
+            let i_mean = i_ss + (i0 - i_ss) * t.decay_mean;
+            let z1 = if (u_un > u) != (e0 > 0.0) {
+                z0 + ki * (i_cmd - i_mean) * t.h
+            } else {
+                z0
+            };
+            (i_ss + (i0 - i_ss) * t.decay, z1, i_mean)
+        };
+        let z1 = z1.clamp(-u_max, u_max);
+        self.motor.current = i1;
+        self.ctrl.current_int = z1;
+        let u_end = kp * (i_cmd - i1) + z1 + ff;
+        self.voltage = u_end.clamp(-u_max, u_max);
+        (i_mean, (u_end.abs() > u_max) != saturated)
+    }
+
+    /// The current loop over the sub-step: one exact piece, or, when the
+    /// voltage limit engages or releases within the sub-step,
+    /// [`SATURATION_PIECES`] exact pieces each in the mode found at its start.
+    /// Returns the mean current over the sub-step.
+    #[inline(always)]
+    fn current_loop(&mut self, i_cmd: f64, k: &EmaStepConsts) -> f64 {
+        let (i0, z0) = (self.motor.current, self.ctrl.current_int);
+        let (i_mean, switched) = self.current_piece(i_cmd, &k.current);
+        if !switched {
+            return i_mean;
         }
-        self.ctrl.current_int = self
-            .ctrl
-            .current_int
-            .clamp(-m.voltage_limit, m.voltage_limit);
-        u
+        self.motor.current = i0;
+        self.ctrl.current_int = z0;
+        let mut sum = 0.0;
+        for _ in 0..SATURATION_PIECES {
+            sum += self.current_piece(i_cmd, &k.piece).0;
+        }
+        sum / f64::from(SATURATION_PIECES)
     }
 
     /// Advance the plant by `h` with the terminal voltage `u` (V, clamped to
-    /// ±U_dc) against the rod force `force` (N, compression positive).
+    /// ±U_dc) held, against the rod force `force` (N, compression positive):
+    /// open-loop drive, without the controller.
     ///
-    /// Electrical part exact (see [`crate::motor`]), then the rotor with
-    /// semi-implicit Euler and stick–slip friction: a velocity reversal within
-    /// the step ends in sticking; a sticking rotor breaks away only when the
-    /// net torque exceeds the friction capacity.
+    /// Electrical part exact (see [`crate::motor`]), then the rotor as in
+    /// [`Ema::step_with`].
     pub fn plant_step(&mut self, u: f64, force: f64, h: f64) {
         let k = EmaStepConsts::new(&self.params, h);
-        self.plant_step_with(u, force, &k);
-    }
-
-    /// [`Ema::plant_step`] with the sub-step constants precomputed
-    /// (bit-identical: the same expressions, evaluated once per step size).
-    #[inline]
-    pub fn plant_step_with(&mut self, u: f64, force: f64, k: &EmaStepConsts) {
-        let h = k.h;
         let p = &self.params;
         let u = u.clamp(-p.motor.voltage_limit, p.motor.voltage_limit);
         self.voltage = u;
-        self.motor.step_with_decay(&p.motor, u, self.omega, k.decay);
+        let i0 = self.motor.current;
+        let i_ss = (u - p.motor.back_emf_constant * self.omega) / p.motor.resistance;
+        let i_mean = i_ss + (i0 - i_ss) * k.current.decay_mean;
+        self.motor.current = i_ss + (i0 - i_ss) * k.current.decay;
+        self.rotor_step(i_mean, force, &k);
+    }
+
+    /// The rotor over `k.h` with the mean winding current `i_mean` (A):
+    /// semi-implicit Euler with stick–slip friction: a velocity reversal
+    /// within the step ends in sticking; a sticking rotor breaks away only
+    /// when the net torque exceeds the friction capacity.
+    #[inline]
+    fn rotor_step(&mut self, i_mean: f64, force: f64, k: &EmaStepConsts) {
         if self.jammed {
             self.omega = 0.0;
             return;
         }
+        let h = k.h;
+        let p = &self.params;
         let rho = k.rho;
         let t_load = rho * force;
-        let t_net = self.motor.torque(&p.motor) - t_load - p.motor.viscous_friction * self.omega;
-        let j = k.inertia;
+        let t_net =
+            p.motor.torque_constant * i_mean - t_load - p.motor.viscous_friction * self.omega;
         // Friction capacity as `BallScrewParams::friction_capacity`, μ precomputed.
         let capacity = |dir: f64| {
             let mu = if dir * t_load > 0.0 {
@@ -334,11 +407,11 @@ impl Ema {
                 return;
             }
             self.sticking = false;
-            self.omega = h * (t_net - dir * cap) / j;
+            self.omega = k.h_over_inertia * (t_net - dir * cap);
         } else {
             let dir = self.omega.signum();
             let cap = capacity(dir);
-            let w_new = self.omega + h * (t_net - dir * cap) / j;
+            let w_new = self.omega + k.h_over_inertia * (t_net - dir * cap);
             if w_new * self.omega <= 0.0 {
                 self.omega = 0.0;
                 self.sticking = true;
@@ -356,10 +429,18 @@ impl Ema {
     }
 
     /// [`Ema::step`] with the sub-step constants precomputed.
+    ///
+    /// Position P and speed PI are sampled at the start of the sub-step (the
+    /// current command i_c is held over it); the current PI, the voltage limit
+    /// and the winding are advanced exactly with the rotor speed held
+    /// ([`crate::motor`]); the rotor then takes the mean current of the
+    /// sub-step (semi-implicit Euler with stick–slip friction). The reported
+    /// voltage is the controller's at the end of the sub-step.
     #[inline]
     pub fn step_with(&mut self, x_cmd: f64, force: f64, k: &EmaStepConsts) {
-        let u = self.control_with(x_cmd, k);
-        self.plant_step_with(u, force, k);
+        let i_cmd = self.current_command(x_cmd, k);
+        let i_mean = self.current_loop(i_cmd, k);
+        self.rotor_step(i_mean, force, k);
     }
 }
 
@@ -378,7 +459,8 @@ pub(crate) mod tests {
         }
     }
 
-    const H: f64 = 2.5e-5;
+    /// The data file's sub-step.
+    const H: f64 = 1e-4;
 
     #[test]
     fn no_load_speed_matches_voltage_over_back_emf() {
@@ -493,15 +575,58 @@ pub(crate) mod tests {
         let mut p = a320_ema();
         p.screw.backdrive_efficiency = 0.0;
         let mut e = Ema::new(p, 0.0);
-        for _ in 0..4000 {
+        for _ in 0..1000 {
             e.plant_step(0.0, 2e4, H);
         }
         assert_eq!(e.position(), 0.0);
         p.screw.backdrive_efficiency = 0.8;
         let mut e = Ema::new(p, 0.0);
-        for _ in 0..4000 {
+        for _ in 0..1000 {
             e.plant_step(0.0, 2e4, H);
         }
         assert!(e.position() < -1e-4, "back-driven: {}", e.position());
+    }
+    #[test]
+    fn voltage_saturation_is_resolved_at_the_coarse_step() {
+        // A 5 mm step against a rod on a fixed anchor (k_a = 5e7 N/m): the
+        // current command jumps to I_max, the voltage saturates at +U_dc while
+        // the current rises (K_p·I_max = 440 V > 270 V), releases, and saturates
+        // again in the deceleration. The 100 µs run (piecewise-exact current
+        // loop) against the same model at 5 µs, sampled every 1 ms over 0.3 s:
+        // current within 1 % of I_max, rod force within 1 % of the stall force.
+        let p = a320_ema();
+        let run = |h: f64| {
+            let mut e = Ema::new(p, 0.0);
+            let n = (1e-3 / h).round() as usize;
+            let mut out = Vec::new();
+            let mut saturated = 0;
+            for _ in 0..300 {
+                for _ in 0..n {
+                    let f = e.rod_force(0.0, 0.0);
+                    e.step(0.005, f, h);
+                    if e.voltage().abs() >= p.motor.voltage_limit {
+                        saturated += 1;
+                    }
+                }
+                out.push((e.current(), e.rod_force(0.0, 0.0)));
+            }
+            (out, saturated)
+        };
+        let (coarse, sat_coarse) = run(H);
+        let (fine, sat_fine) = run(5e-6);
+        assert!(
+            sat_coarse > 0 && sat_fine > 0,
+            "the voltage limit must engage"
+        );
+        let (mut di, mut df): (f64, f64) = (0.0, 0.0);
+        for ((ic, fc), (i_f, ff)) in coarse.iter().zip(&fine) {
+            di = di.max((ic - i_f).abs());
+            df = df.max((fc - ff).abs());
+        }
+        eprintln!(
+            "saturation step: max |Δi| {di:.4} A, max |ΔF| {df:.1} N ({sat_coarse} / {sat_fine} saturated sub-steps)"
+        );
+        assert!(di < 0.01 * p.motor.current_limit, "current {di}");
+        assert!(df < 0.01 * p.stall_force(), "force {df}");
     }
 }

@@ -18,8 +18,9 @@
 //! or the down stop (δ > δ_down > 0) that only pushes back. Up travel |δ_up| is
 //! larger than down travel δ_down.
 //!
-//! Numerics: semi-implicit Euler at the system sub-step (≤ 25 µs); the fastest
-//! mode (stop contact, ≈ 850 rad/s) gives ω·h ≈ 0.02.
+//! Numerics: semi-implicit Euler at the system sub-step (≤ 100 µs). The
+//! fastest mode is the stop contact (≈ 900 rad/s with the rod: ω·h = 0.09,
+//! stability needs ω·h < 2), then rod vs surface (≈ 325 rad/s, ω·h = 0.033).
 #![forbid(unsafe_code)]
 
 /// Structural parameters of the flexible surface.
@@ -114,6 +115,25 @@ impl StructureParams {
     }
 }
 
+/// Step factors of the surface for a sub-step h.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurfaceStep {
+    /// Sub-step h, s.
+    pub h: f64,
+    /// h/J_i per station, s/(kg·m²).
+    pub h_over_inertia: [f64; 2],
+}
+
+impl SurfaceStep {
+    /// The factors of `p` for the sub-step `h`.
+    pub fn new(p: &StructureParams, h: f64) -> Self {
+        Self {
+            h,
+            h_over_inertia: [h / p.station_inertia[0], h / p.station_inertia[1]],
+        }
+    }
+}
+
 /// State of the flexible surface.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct FlexibleAileron {
@@ -155,9 +175,9 @@ impl FlexibleAileron {
             + p.stop_moment(d, r)
     }
 
-    /// [`FlexibleAileron::step`] with the hinge factors `load` and the
-    /// cosines of the station deflections `cos_delta` precomputed
-    /// (bit-identical to `step`).
+    /// [`FlexibleAileron::step`] with the hinge factors `load`, the cosines
+    /// of the station deflections `cos_delta` and the step factors `k`
+    /// precomputed.
     #[inline]
     pub fn step_with(
         &mut self,
@@ -166,7 +186,7 @@ impl FlexibleAileron {
         load: &HingeLoad,
         force: [f64; 2],
         cos_delta: [f64; 2],
-        h: f64,
+        k: &SurfaceStep,
     ) {
         let mt = self.twist_moment(p);
         let m = |i: usize, mt: f64| {
@@ -178,10 +198,10 @@ impl FlexibleAileron {
         };
         let m0 = m(0, -mt);
         let m1 = m(1, mt);
-        self.rate[0] += h * m0 / p.station_inertia[0];
-        self.rate[1] += h * m1 / p.station_inertia[1];
-        self.delta[0] += h * self.rate[0];
-        self.delta[1] += h * self.rate[1];
+        self.rate[0] += k.h_over_inertia[0] * m0;
+        self.rate[1] += k.h_over_inertia[1] * m1;
+        self.delta[0] += k.h * self.rate[0];
+        self.delta[1] += k.h * self.rate[1];
     }
 
     /// Advance by `h` (semi-implicit Euler) under the rod forces `force` (N).
@@ -236,8 +256,8 @@ mod tests {
         let (p, hg) = structure();
         let mut s = FlexibleAileron::default();
         let f = 2000.0;
-        for _ in 0..400_000 {
-            s.step(&p, &hg, [f, -f], 0.0, 0.0, 2.5e-5);
+        for _ in 0..100_000 {
+            s.step(&p, &hg, [f, -f], 0.0, 0.0, 1e-4);
         }
         let expect = p.arm * f / p.torsion_stiffness;
         assert!((s.twist_moment(&p) - p.arm * f).abs() < 1e-3 * p.arm * f);
@@ -254,8 +274,8 @@ mod tests {
         for (sign, stop) in [(1.0, p.stop_down), (-1.0, p.stop_up)] {
             let mut s = FlexibleAileron::default();
             let f = sign * 3000.0 / p.arm;
-            for _ in 0..200_000 {
-                s.step(&p, &hg, [f, f], 0.0, 0.0, 2.5e-5);
+            for _ in 0..50_000 {
+                s.step(&p, &hg, [f, f], 0.0, 0.0, 1e-4);
             }
             for d in s.delta {
                 assert!((d - stop).abs() < 0.2f64.to_radians(), "{d} vs {stop}");

@@ -170,6 +170,7 @@ impl Lane2Modifier {
         self.active
     }
 
+    #[inline]
     fn record(&mut self, t: f64, x: f64) {
         let n = self.buf.len() as u64;
         while (self.count as f64) * DELAY_SAMPLE <= t + 1e-12 {
@@ -183,17 +184,22 @@ impl Lane2Modifier {
         let last = self.count - 1;
         let first = self.count.saturating_sub(n);
         let kf = (t / DELAY_SAMPLE).max(first as f64).min(last as f64);
-        let k0 = kf.floor() as u64;
-        let k1 = (k0 + 1).min(last);
+        // kf ≥ 0: truncation is the floor.
+        let k0 = kf as u64;
         let a = kf - k0 as f64;
-        let v0 = self.buf[(k0 % n) as usize];
-        let v1 = self.buf[(k1 % n) as usize];
-        v0 + a * (v1 - v0)
+        let i0 = (k0 % n) as usize;
+        let v0 = self.buf[i0];
+        if k0 >= last {
+            return v0;
+        }
+        let i1 = if i0 + 1 == self.buf.len() { 0 } else { i0 + 1 };
+        v0 + a * (self.buf[i1] - v0)
     }
 
     /// Lane-2 command at time `t` (s) for the lane-1 nut command `x_c` (m),
     /// the lane-2 nut position `x2` (m) and the nut positions that put the
     /// surface on its up and down stops `x_up`, `x_down` (m).
+    #[inline]
     pub fn command(
         &mut self,
         p: &ForceFightParams,

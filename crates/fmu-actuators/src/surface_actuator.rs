@@ -11,7 +11,8 @@
 //! * Second order: ẍ = ω_n²(c − x) − 2ζω_n ẋ with |ẋ| ≤ R. The linear part is
 //!   advanced with its exact transition matrix (computed once per step size and
 //!   cached); the rate limit is applied after each step, which is accurate for
-//!   the sub-steps the [`crate::ActuatorSystem`] uses (≤ 25 µs ≪ 1/ω_n).
+//!   the sub-steps of [`SurfaceActuator::advance`] (≤ [`SECOND_ORDER_MAX_SUBSTEP`]
+//!   = 1 ms ≪ 1/ω_n).
 #![forbid(unsafe_code)]
 
 /// Largest sub-step of a second-order filter in [`SurfaceActuator::advance`], s.

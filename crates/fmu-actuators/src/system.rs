@@ -2,14 +2,17 @@
 //! communication-step driver with internal sub-stepping, inputs and outputs.
 //!
 //! Sub-stepping: a communication step `dt` is split into n = ⌈dt/h_max⌉ equal
-//! sub-steps h = dt/n ≤ h_max (h_max = 25 µs in the data file). Inputs are held
-//! over the communication step. For any `dt` that is a multiple of h_max (and
-//! its halves, down to h_max) the sub-step is the same, so halving the
-//! communication step changes the result only through the input hold; the
-//! verification measures that below 1 %. The electrical dynamics are advanced
-//! exactly per sub-step (see [`crate::motor`]), the current loop (≈ 1 kHz) is
-//! resolved with ω_c·h ≈ 0.16, the mechanical modes (≤ 850 rad/s) with
-//! ω·h ≤ 0.02.
+//! sub-steps h = dt/n ≤ h_max (h_max = 100 µs in the data file). Inputs are
+//! held over the communication step. For any `dt` that is a multiple of h_max
+//! the sub-step is the same, so the communication step changes the result only
+//! through the input hold: with an input the hold reproduces at 5, 10 and
+//! 20 ms the three agree to rounding, and halving dt with a smooth input
+//! changes the outputs by less than 1 % (verification). The current loop and
+//! the winding are integrated exactly per sub-step (see [`crate::motor`]), so
+//! h is set by the mechanical modes of the closed loop: stop contact
+//! ≈ 900 rad/s (ω·h = 0.09), rod vs surface ≈ 325 rad/s (0.033), speed loop
+//! ≈ 195 rad/s (0.02); against a 5 µs reference the force-fight outputs agree
+//! within 0.71 % of their range.
 //!
 //! Input hold: filter surfaces hold their command over the communication step
 //! (their response is exact for a held command). The dual-EMA surfaces ramp

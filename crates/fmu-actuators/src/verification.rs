@@ -476,3 +476,115 @@ fn snapshot_restores_a_run_bit_for_bit() {
     assert_eq!(sys.outputs(), other.outputs());
     assert_eq!(sys.time().to_bits(), other.time().to_bits());
 }
+
+/// Largest difference of `g` between two traces sampled at the same times,
+/// as a fraction of the signal's range (max − min) in the reference `r`, and
+/// the relative difference of the peak |g|.
+fn compare(a: &[(f64, Outputs)], r: &[(f64, Outputs)], g: impl Fn(&Outputs) -> f64) -> (f64, f64) {
+    assert_eq!(a.len(), r.len());
+    let hi = r.iter().map(|(_, o)| g(o)).fold(f64::MIN, f64::max);
+    let lo = r.iter().map(|(_, o)| g(o)).fold(f64::MAX, f64::min);
+    let mut worst: f64 = 0.0;
+    for ((ta, oa), (tr, or)) in a.iter().zip(r) {
+        assert!((ta - tr).abs() < 1e-9);
+        worst = worst.max((g(oa) - g(or)).abs());
+    }
+    let peak = |t: &[(f64, Outputs)]| t.iter().map(|(_, o)| g(o).abs()).fold(0.0, f64::max);
+    (worst / (hi - lo), (peak(a) - peak(r)).abs() / peak(r))
+}
+
+type Signal = (&'static str, fn(&Outputs) -> f64);
+
+const FF_SIGNALS: [Signal; 6] = [
+    ("twist", |o| o.aileron.twist_moment),
+    ("force1", |o| o.ema[0].force),
+    ("force2", |o| o.ema[1].force),
+    ("delta_eff", |o| o.surface[AIL]),
+    ("station2", |o| o.aileron.station_deflection[1]),
+    ("torque2", |o| o.ema[1].motor_torque),
+];
+
+const FF_CASES: [ForceFightCase; 6] = [
+    ForceFightCase::GainDifference,
+    ForceFightCase::TimeDelay,
+    ForceFightCase::PositionOffset,
+    ForceFightCase::Stuck,
+    ForceFightCase::RunawayUp,
+    ForceFightCase::RunawayDown,
+];
+
+#[test]
+fn data_file_substep_agrees_with_a_5_us_reference_over_the_force_fight_cases() {
+    // Every force-fight case from 0.5 s, then the ±5° doublet at q̄ = 4 kPa,
+    // dt = 10 ms, 13 s: the data file's sub-step (100 µs, current loop exact)
+    // against the same model at h = 5 µs (2 000 sub-steps per 10 ms). The
+    // integration error is first order in h (measured: halves with h);
+    // tolerance 1 % of each signal's range for the largest difference and 1 %
+    // for the peak |value| (measured worst: the 5 mm offset step, rod force 2
+    // 0.71 % of range, peak 0.42 %; all others ≤ 0.41 %).
+    let h = cfg().max_substep;
+    assert!(
+        h >= 1e-4,
+        "the test is meant for the coarse production sub-step"
+    );
+    for case in FF_CASES {
+        let mut c = with_case(case, 0.5);
+        let a = run(&c, doublet, QBAR, 0.01, 13.0);
+        c.max_substep = 5e-6;
+        let r = run(&c, doublet, QBAR, 0.01, 13.0);
+        for (name, g) in FF_SIGNALS {
+            let (worst, peak) = compare(&a, &r, g);
+            eprintln!(
+                "{case:?} {name}: h = {h:e} vs 5 us: max difference {:.3} % of range, peak {:.3} %",
+                100.0 * worst,
+                100.0 * peak
+            );
+            assert!(worst < 0.01, "{case:?} {name}: {worst}");
+            assert!(peak < 0.01, "{case:?} {name}: peak {peak}");
+        }
+    }
+}
+
+/// The doublet sampled every 20 ms and interpolated linearly: a command that
+/// the first-order hold at 5, 10 and 20 ms reproduces exactly.
+fn doublet_20ms(t: f64) -> f64 {
+    let k = (t / 0.02).floor();
+    let a = t / 0.02 - k;
+    (1.0 - a) * doublet(k * 0.02) + a * doublet((k + 1.0) * 0.02)
+}
+
+#[test]
+fn results_do_not_depend_on_the_communication_step_5_10_20_ms() {
+    // The same force-fight runs at dt = 5, 10 and 20 ms, compared every 20 ms.
+    // The input is made identical for the three: the doublet interpolated
+    // linearly between 20 ms knots (which the first-order hold reproduces at
+    // any of the three dt), sampled at t + dt to take out the hold's latency of
+    // one step (the FMU ramps to cmd(t_k) over [t_k, t_k + dt]). So only the
+    // FMU's numerics can differ: the sub-step is 100 µs in all three, the lever
+    // sines are re-evaluated at each communication point. Measured ≤ 1e-11 of
+    // each signal's range (rounding), tolerance 1e-9. The effect of the input hold itself
+    // (a dt-dependent piecewise-linear command) is bounded by
+    // `results_change_by_less_than_one_percent_when_the_communication_step_halves`.
+    for case in FF_CASES {
+        let c = with_case(case, 0.5);
+        let traces: Vec<Vec<(f64, Outputs)>> = [0.005, 0.01, 0.02]
+            .iter()
+            .map(|&dt| {
+                let tr = run(&c, |t| doublet_20ms(t + dt), QBAR, dt, 13.0);
+                let every = (0.02 / dt).round() as usize;
+                tr.into_iter().skip(every - 1).step_by(every).collect()
+            })
+            .collect();
+        for (name, g) in FF_SIGNALS {
+            let mut worst: f64 = 0.0;
+            for other in [&traces[0], &traces[2]] {
+                worst = worst.max(compare(other, &traces[1], g).0);
+            }
+            eprintln!(
+                "{case:?} {name}: dt 5/20 ms vs 10 ms: max difference {:.2e} of range",
+                worst
+            );
+            assert!(worst < 1e-9, "{case:?} {name}: {worst}");
+        }
+    }
+}
