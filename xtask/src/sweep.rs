@@ -1,4 +1,5 @@
-//! `cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package] [--plot]`.
+//! `cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package] [--plot]
+//! [--branch-at T [--compare] [--restore initialized|instantiated]]`.
 //!
 //! Each row of the design-of-experiments CSV sets parameters of the scenario: the header names
 //! `instance.variable` columns (`airframe.init.mass`, `gear.runway.condition`, `act.ff.case`),
@@ -23,12 +24,36 @@
 //! `--plot` draws the scenario's figures (see `plot.rs`) with the successful rows overlaid, one
 //! colour per row, into `<out>/sweep/<scenario>/figures/<scenario>-overlay*.{svg,png}`.
 //!
-//! Not done yet: branching the rows from one shared FMU-state snapshot (`fmi2GetFMUstate` after
-//! a common prefix, then `fmi2SetFMUstate` per row); every row runs from t = start.
+//! `--branch-at T` shares the common prefix of the rows: the base scenario (no row values) runs
+//! once to the first macro-step end at or after T and saves a branch point there
+//! (`master::Simulation::run_until`: every FMU's state through `fmi2GetFMUstate` and
+//! `fmi2SerializeFMUstate`, the master's buffers and loop state, the rows so far). Every row
+//! then continues from it on its own `Simulation` (`fmi2DeSerializeFMUstate` and
+//! `fmi2SetFMUstate`, see `--restore`), with the row's cells set at T. So the DOE columns must be values that may
+//! be set after initialization: inputs that no connection drives, or tunable parameters; a
+//! fixed parameter is refused with its causality and variability. A `stop_time` column must be
+//! after T (the prefix runs with the largest one, so that no FMU refuses to step past the stop
+//! time it was set up with). The prefix goes to `<out>/sweep/<scenario>/prefix/`; a row's CSV
+//! starts with the prefix rows, so its metrics see the whole run.
+//!
+//! `--restore initialized` (the default) initialises each row's instances from the scenario
+//! before setting the saved states (`Simulation::run_from_initialized`); `--restore
+//! instantiated` sets them in the instantiated state (`Simulation::run_from`), which needs FMUs
+//! whose serialized state is complete: FlightControl refuses it, and LandingGear and Actuators
+//! would lose their parameter-built data (docs/validation.md, "Sweeps from a branch point").
+//!
+//! `--compare` (with `--branch-at`) also runs every row without the shared prefix, each row on
+//! its own `Simulation` from t = start to T, the row's values set at T, on to the end
+//! (`run_until` then `resume`: no FMU state restored). It checks that each row's status,
+//! simulated time and metrics are identical to the branched row's, writes
+//! `<doe-stem>-unshared.csv` and prints both wall times: the saving.
 
 use crate::package::{root, target_dir};
 use master::scenario::{Located, ParamValue};
-use master::{Location, RunOptions, Scenario, Simulation, VarType};
+use master::{
+    Branch, Causality, Location, Override, RunOptions, Scenario, Simulation, Value, VarType,
+    Variability,
+};
 use serde_json::{Map, Value as Json};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -49,11 +74,14 @@ pub struct Doe {
 enum Target {
     /// `stop_time`.
     StopTime,
-    /// A parameter of an instance (index into `scenario.fmus`), with the variable's type.
+    /// A parameter of an instance (index into `scenario.fmus`), with the variable's type,
+    /// causality and variability.
     Param {
         fmu: usize,
         var: String,
         ty: VarType,
+        causality: Causality,
+        variability: Variability,
     },
 }
 
@@ -76,7 +104,7 @@ pub struct RowResult {
 
 /// The command.
 pub fn sweep_cli(args: &[String]) -> Result<(), String> {
-    let usage = "usage: cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package] [--plot]";
+    let usage = "usage: cargo xtask sweep <scenario> <doe.csv> [--threads N] [--out DIR] [--no-package] [--plot] [--branch-at T [--compare] [--restore initialized|instantiated]]";
     let (Some(name), Some(doe_path)) = (args.first(), args.get(1)) else {
         return Err(usage.into());
     };
@@ -84,6 +112,9 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
     let mut out = root().join("out");
     let mut package = true;
     let mut plot = false;
+    let mut branch_at: Option<f64> = None;
+    let mut compare = false;
+    let mut restore = Restore::Initialized;
     let mut i = 2;
     while i < args.len() {
         match args[i].as_str() {
@@ -99,11 +130,32 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
                 out = PathBuf::from(args.get(i + 1).ok_or("--out needs a directory")?);
                 i += 1;
             }
+            "--branch-at" => {
+                branch_at = Some(
+                    args.get(i + 1)
+                        .and_then(|v| v.parse::<f64>().ok())
+                        .filter(|t| t.is_finite())
+                        .ok_or("--branch-at needs a time in s")?,
+                );
+                i += 1;
+            }
+            "--compare" => compare = true,
+            "--restore" => {
+                restore = match args.get(i + 1).map(String::as_str) {
+                    Some("initialized") => Restore::Initialized,
+                    Some("instantiated") => Restore::Instantiated,
+                    _ => return Err("--restore needs `initialized` or `instantiated`".into()),
+                };
+                i += 1;
+            }
             "--no-package" => package = false,
             "--plot" => plot = true,
             other => return Err(format!("unknown option `{other}`\n{usage}")),
         }
         i += 1;
+    }
+    if compare && branch_at.is_none() {
+        return Err(format!("--compare needs --branch-at\n{usage}"));
     }
     if package {
         crate::package::package(None)?;
@@ -113,7 +165,13 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
     let doe = read_doe(&doe_path)?;
     let dir = out.join("sweep").join(&scenario.name);
     let start = Instant::now();
-    let results = sweep(&scenario, &doe, &doe_path, threads, &dir)?;
+    let (results, branched) = match branch_at {
+        None => (sweep(&scenario, &doe, &doe_path, threads, &dir)?, None),
+        Some(t) => {
+            let b = sweep_branched(&scenario, &doe, threads, &dir, t, restore)?;
+            (b.rows.clone(), Some(b))
+        }
+    };
     let wall = start.elapsed().as_secs_f64();
     let stem = doe_path
         .file_stem()
@@ -124,10 +182,10 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
         .map_err(|e| format!("{}: {e}", table.display()))?;
     let failed = results.iter().filter(|r| r.error.is_some()).count();
     let n = results.len();
+    let threads = threads.clamp(1, n.max(1));
     println!(
-        "{}: {n} runs ({failed} failed) on {} threads in {wall:.2} s wall: {:.1} runs per minute",
+        "{}: {n} runs ({failed} failed) on {threads} threads in {wall:.2} s wall: {:.1} runs per minute",
         scenario.name,
-        threads.clamp(1, n.max(1)),
         if wall > 0.0 {
             n as f64 * 60.0 / wall
         } else {
@@ -142,10 +200,57 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
     }
     for (r, (line, _)) in results.iter().zip(&doe.rows) {
         if let Some(e) = &r.error {
-            eprintln!("row at line {line}: {}", e.lines().next().unwrap_or(""));
+            let e: Vec<&str> = e.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+            eprintln!("row at line {line}: {}", e.join(" | "));
         }
     }
-    Ok(())
+    let Some(b) = branched else {
+        return Ok(());
+    };
+    println!(
+        "branch at t = {} s ({} macro steps, {} bytes of FMU state): prefix once in {:.2} s wall, \
+         {n} rows from the branch in {:.2} s wall, total {wall:.2} s",
+        b.time, b.macro_steps, b.state_bytes, b.prefix_wall_s, b.rows_wall_s
+    );
+    if !compare {
+        println!("(--compare also runs the rows without the shared prefix and prints the saving)");
+        return Ok(());
+    }
+    let t0 = Instant::now();
+    let unshared = sweep_unshared(&scenario, &doe, threads, &dir.join("unshared"), b.time)?;
+    let wall_unshared = t0.elapsed().as_secs_f64();
+    let table = dir.join(format!("{stem}-unshared.csv"));
+    std::fs::write(&table, table_csv(&doe, &unshared))
+        .map_err(|e| format!("{}: {e}", table.display()))?;
+    println!(
+        "the same {n} rows without the shared prefix (each from t = {} s): {wall_unshared:.2} s wall \
+         on {threads} threads; with the branch {wall:.2} s: {:.0} % saved, {:.2}× faster",
+        scenario.start_time,
+        100.0 * (1.0 - wall / wall_unshared),
+        wall_unshared / wall
+    );
+    println!("table: {}", table.display());
+    let differ: Vec<usize> = (0..n)
+        .filter(|&i| !same_result(&results[i], &unshared[i]))
+        .collect();
+    if differ.is_empty() {
+        println!(
+            "results identical with and without the shared prefix (status, sim_time, metrics)"
+        );
+        Ok(())
+    } else {
+        Err(format!(
+            "rows {differ:?} differ with and without the shared prefix"
+        ))
+    }
+}
+
+/// Status, simulated time (bits), metrics and error equal.
+fn same_result(a: &RowResult, b: &RowResult) -> bool {
+    a.status == b.status
+        && a.sim_time.to_bits() == b.sim_time.to_bits()
+        && a.metrics == b.metrics
+        && a.error == b.error
 }
 
 /// The most runs overlaid in one `--plot` figure.
@@ -305,6 +410,8 @@ fn targets(scenario: &Scenario, doe: &Doe) -> Result<Vec<Target>, String> {
             fmu,
             var: var.to_string(),
             ty: v.var_type,
+            causality: v.causality,
+            variability: v.variability,
         });
     }
     Ok(out)
@@ -359,7 +466,7 @@ fn row_scenario(
                     .filter(|t| t.is_finite() && *t > sc.start_time)
                     .ok_or_else(|| err(format!("`{cell}` is not a stop time after the start")))?;
             }
-            Target::Param { fmu, var, ty } => {
+            Target::Param { fmu, var, ty, .. } => {
                 let value = param_value(cell, *ty).map_err(err)?;
                 let location = Location {
                     file: doe_path.to_path_buf(),
@@ -395,18 +502,147 @@ pub fn sweep(
     dir: &Path,
 ) -> Result<Vec<RowResult>, String> {
     let targets = targets(scenario, doe)?;
-    let n = doe.rows.len();
-    let next = AtomicUsize::new(0);
-    let slots: Mutex<Vec<Option<RowResult>>> = Mutex::new(vec![None; n]);
-    // Per process, so two sweeps of one scenario at once do not share directories.
-    let work_root = target_dir().join("master-work").join(format!(
-        "sweep-{}-{}",
-        scenario.name,
-        std::process::id()
-    ));
-    let threads = threads.clamp(1, n.max(1));
-    // Every row runs the same binaries: a private copy of each FMU, taken once, so a
-    // `cargo xtask package` rewriting target/fmu during the sweep cannot change or break rows.
+    let work_root = work_root(scenario);
+    let scenario = private_copies(scenario, &work_root)?;
+    let rows = parallel(
+        doe.rows.len(),
+        threads,
+        &work_root,
+        dir,
+        |row, work, out| run_row(&scenario, doe, &targets, row, doe_path, work, out),
+    );
+    let _ = std::fs::remove_dir_all(&work_root);
+    rows
+}
+
+/// How the rows of a branched sweep get the branch's FMU states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Restore {
+    /// `Simulation::run_from_initialized`: each row's instances are initialised from the
+    /// scenario, then get the saved states (needed by FlightControl, LandingGear and Actuators,
+    /// whose serialized states hold the dynamic state only).
+    Initialized,
+    /// `Simulation::run_from`: the saved states are set in the instantiated state.
+    Instantiated,
+}
+
+/// A sweep whose rows continue from one shared branch point.
+#[derive(Debug, Clone)]
+pub struct Branched {
+    /// The rows, in row order.
+    pub rows: Vec<RowResult>,
+    /// Time of the branch point, s.
+    pub time: f64,
+    /// Macro steps of the shared prefix.
+    pub macro_steps: u64,
+    /// Serialized FMU states of the branch, bytes.
+    pub state_bytes: usize,
+    /// Wall time of the shared prefix, s.
+    pub prefix_wall_s: f64,
+    /// Wall time of the rows after the prefix, s.
+    pub rows_wall_s: f64,
+}
+
+/// `--branch-at t`: the base scenario runs once to `t` and saves a branch point; every row
+/// continues from it with its cells set at the branch time.
+pub fn sweep_branched(
+    scenario: &Scenario,
+    doe: &Doe,
+    threads: usize,
+    dir: &Path,
+    t: f64,
+    restore: Restore,
+) -> Result<Branched, String> {
+    let targets = targets(scenario, doe)?;
+    check_branch_columns(scenario, doe, &targets)?;
+    let work_root = work_root(scenario);
+    let scenario = private_copies(scenario, &work_root)?;
+    let t0 = Instant::now();
+    let mut prefix = scenario.clone();
+    prefix.stop_time = largest_stop_time(&scenario, doe, &targets);
+    let branch = Simulation::new(&prefix, work_root.join("prefix"))
+        .map_err(|e| format!("the shared prefix: {e}"))
+        .and_then(|mut sim| {
+            let options = RunOptions {
+                progress: None,
+                ..RunOptions::default()
+            };
+            let mut r = sim
+                .run_until(dir.join("prefix"), &options, t)
+                .map_err(|e| format!("the shared prefix: {e}"))?;
+            r.branch.take().ok_or_else(|| {
+                format!(
+                    "the base scenario ended ({}) at t = {} s, before the branch time {t} s",
+                    r.status.as_str(),
+                    r.end_time
+                )
+            })
+        });
+    let branch = match branch {
+        Ok(b) => b,
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&work_root);
+            return Err(e);
+        }
+    };
+    let prefix_wall_s = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let rows = parallel(
+        doe.rows.len(),
+        threads,
+        &work_root,
+        dir,
+        |row, work, out| {
+            let row = row_overrides(&scenario, doe, &targets, row);
+            branch_row(row, work, out, &branch, restore)
+        },
+    );
+    let rows_wall_s = t1.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&work_root);
+    Ok(Branched {
+        rows: rows?,
+        time: branch.time(),
+        macro_steps: branch.macro_steps(),
+        state_bytes: branch.state_bytes(),
+        prefix_wall_s,
+        rows_wall_s,
+    })
+}
+
+/// The rows of [`sweep_branched`] computed without sharing the prefix: each row runs from the
+/// start to `t` on its own, gets its cells at `t` and goes on (the same results).
+pub fn sweep_unshared(
+    scenario: &Scenario,
+    doe: &Doe,
+    threads: usize,
+    dir: &Path,
+    t: f64,
+) -> Result<Vec<RowResult>, String> {
+    let targets = targets(scenario, doe)?;
+    check_branch_columns(scenario, doe, &targets)?;
+    let work_root = work_root(scenario);
+    let scenario = private_copies(scenario, &work_root)?;
+    let rows = parallel(
+        doe.rows.len(),
+        threads,
+        &work_root,
+        dir,
+        |row, work, out| unshared_row(row_overrides(&scenario, doe, &targets, row), work, out, t),
+    );
+    let _ = std::fs::remove_dir_all(&work_root);
+    rows
+}
+
+/// Per process, so two sweeps of one scenario at once do not share directories.
+fn work_root(scenario: &Scenario) -> PathBuf {
+    target_dir()
+        .join("master-work")
+        .join(format!("sweep-{}-{}", scenario.name, std::process::id()))
+}
+
+/// Every row runs the same binaries: a private copy of each FMU, taken once, so a
+/// `cargo xtask package` rewriting target/fmu during the sweep cannot change or break rows.
+fn private_copies(scenario: &Scenario, work_root: &Path) -> Result<Scenario, String> {
     let mut scenario = scenario.clone();
     let copies = work_root.join("fmus");
     std::fs::create_dir_all(&copies).map_err(|e| format!("{}: {e}", copies.display()))?;
@@ -417,10 +653,27 @@ pub fn sweep(
             .map_err(|e| format!("{} → {}: {e}", from.display(), to.display()))?;
         spec.candidates = vec![to];
     }
-    let scenario = &scenario;
+    Ok(scenario)
+}
+
+/// Runs `run(row, work_dir, out_dir)` for every row on `threads` worker threads, each with its
+/// own work directory; results in row order, a panic reported in its row.
+fn parallel<F>(
+    n: usize,
+    threads: usize,
+    work_root: &Path,
+    dir: &Path,
+    run: F,
+) -> Result<Vec<RowResult>, String>
+where
+    F: Fn(usize, &Path, &Path) -> RowResult + Sync,
+{
+    let next = AtomicUsize::new(0);
+    let slots: Mutex<Vec<Option<RowResult>>> = Mutex::new(vec![None; n]);
+    let threads = threads.clamp(1, n.max(1));
     std::thread::scope(|s| {
         for k in 0..threads {
-            let (next, slots, targets) = (&next, &slots, &targets);
+            let (next, slots, run) = (&next, &slots, &run);
             let work = work_root.join(format!("w{k}"));
             s.spawn(move || {
                 loop {
@@ -430,7 +683,7 @@ pub fn sweep(
                     }
                     let out = dir.join("rows").join(format!("{row}"));
                     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                        run_row(scenario, doe, targets, row, doe_path, &work, &out)
+                        run(row, &work, &out)
                     }))
                     .unwrap_or_else(|p| {
                         let msg = p
@@ -447,7 +700,6 @@ pub fn sweep(
             });
         }
     });
-    let _ = std::fs::remove_dir_all(&work_root);
     let slots = slots.into_inner().map_err(|_| "a worker thread panicked")?;
     Ok(slots
         .into_iter()
@@ -464,6 +716,170 @@ fn failed(error: String) -> RowResult {
         metrics: Map::new(),
         error: Some(error),
     }
+}
+
+/// With `--branch-at` the cells are set after initialization: every column must be an input
+/// that no connection drives or a tunable parameter.
+fn check_branch_columns(scenario: &Scenario, doe: &Doe, targets: &[Target]) -> Result<(), String> {
+    for (col, target) in doe.columns.iter().zip(targets) {
+        let Target::Param {
+            fmu,
+            var,
+            causality,
+            variability,
+            ..
+        } = target
+        else {
+            continue;
+        };
+        let inst = &scenario.fmus[*fmu].name;
+        let need = "with --branch-at the cells are set at the branch time, after initialization, so a column must be an input that no connection drives or a tunable parameter";
+        let driven = scenario
+            .connections
+            .iter()
+            .find(|c| c.to.instance == *inst && c.to.variable == *var);
+        if let Some(c) = driven {
+            return Err(format!(
+                "column `{col}`: {need}; {inst}.{var} is an input driven by the connection from {}",
+                c.from
+            ));
+        }
+        let ok = *causality == Causality::Input
+            || (*causality == Causality::Parameter && *variability == Variability::Tunable);
+        if !ok {
+            return Err(format!(
+                "column `{col}`: {need}; {inst}.{var} has causality \"{causality}\" and variability \"{variability}\""
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The stop time the shared prefix is set up with: the largest of the scenario's and the rows'
+/// (an FMU refuses to step past the stop time of its `fmi2SetupExperiment`).
+fn largest_stop_time(scenario: &Scenario, doe: &Doe, targets: &[Target]) -> f64 {
+    let mut stop = scenario.stop_time;
+    for (_, cells) in &doe.rows {
+        for (target, cell) in targets.iter().zip(cells) {
+            if *target == Target::StopTime
+                && let Ok(t) = cell.parse::<f64>()
+                && t.is_finite()
+            {
+                stop = stop.max(t);
+            }
+        }
+    }
+    stop
+}
+
+/// The scenario (stop time) and the overrides of one DOE row run from a branch.
+fn row_overrides(
+    base: &Scenario,
+    doe: &Doe,
+    targets: &[Target],
+    row: usize,
+) -> Result<(Scenario, Vec<Override>), String> {
+    let mut sc = base.clone();
+    let mut overrides = Vec::new();
+    let (_, cells) = &doe.rows[row];
+    for ((target, cell), col) in targets.iter().zip(cells).zip(&doe.columns) {
+        if cell.is_empty() {
+            continue;
+        }
+        let err = |e: String| format!("column `{col}`: {e}");
+        match target {
+            Target::StopTime => {
+                sc.stop_time = cell
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|t| t.is_finite() && *t > sc.start_time)
+                    .ok_or_else(|| err(format!("`{cell}` is not a stop time after the start")))?;
+            }
+            Target::Param { fmu, var, ty, .. } => {
+                let value = match param_value(cell, *ty).map_err(err)? {
+                    ParamValue::Real(x) => Value::Real(x),
+                    ParamValue::Integer(i) => Value::Integer(
+                        i32::try_from(i)
+                            .map_err(|_| err(format!("{i} does not fit a 32-bit fmi2Integer")))?,
+                    ),
+                    ParamValue::Boolean(b) => Value::Boolean(b),
+                    ParamValue::String(s) => Value::String(s),
+                };
+                overrides.push(Override::new(
+                    sc.fmus[*fmu].name.clone(),
+                    var.clone(),
+                    value,
+                ));
+            }
+        }
+    }
+    Ok((sc, overrides))
+}
+
+/// One row of a branched sweep: its own `Simulation`, continued from the shared branch.
+fn branch_row(
+    row: Result<(Scenario, Vec<Override>), String>,
+    work: &Path,
+    out: &Path,
+    branch: &Branch,
+    restore: Restore,
+) -> RowResult {
+    let (sc, overrides) = match row {
+        Ok(x) => x,
+        Err(e) => return failed(e),
+    };
+    let mut sim = match Simulation::new(&sc, work) {
+        Ok(s) => s,
+        Err(e) => return failed(e.to_string()),
+    };
+    let options = RunOptions {
+        progress: Some(false),
+        metrics: crate::metrics::hook(&sc.name),
+    };
+    let run = match restore {
+        Restore::Initialized => sim.run_from_initialized(branch, out, &options, &overrides),
+        Restore::Instantiated => sim.run_from(branch, out, &options, &overrides),
+    };
+    row_result(run, 0.0)
+}
+
+/// One row of [`sweep_unshared`]: from the start to `t`, the cells set at `t`, on to the end.
+fn unshared_row(
+    row: Result<(Scenario, Vec<Override>), String>,
+    work: &Path,
+    out: &Path,
+    t: f64,
+) -> RowResult {
+    let (sc, overrides) = match row {
+        Ok(x) => x,
+        Err(e) => return failed(e),
+    };
+    let mut sim = match Simulation::new(&sc, work) {
+        Ok(s) => s,
+        Err(e) => return failed(e.to_string()),
+    };
+    let quiet = RunOptions {
+        progress: Some(false),
+        metrics: None,
+    };
+    let (branch, prefix_wall) = match sim.run_until(out.join("prefix"), &quiet, t) {
+        Ok(mut r) => match r.branch.take() {
+            Some(b) => (b, r.wall_time_s),
+            None => {
+                return failed(format!(
+                    "the run ended ({}) at t = {} s, before the branch time {t} s",
+                    r.status.as_str(),
+                    r.end_time
+                ));
+            }
+        },
+        Err(e) => return failed(e.to_string()),
+    };
+    let options = RunOptions {
+        progress: Some(false),
+        metrics: crate::metrics::hook(&sc.name),
+    };
+    row_result(sim.resume(&branch, out, &options, &overrides), prefix_wall)
 }
 
 /// One run: its own scenario, its own `Simulation` (own FMU instances).
@@ -488,18 +904,29 @@ fn run_row(
         progress: Some(false),
         metrics: crate::metrics::hook(&sc.name),
     };
-    let (report, error) = match sim.run(out, &options) {
+    row_result(sim.run(out, &options), 0.0)
+}
+
+/// The row of a finished or failed run; `extra_wall` (a prefix run before it) is added to the
+/// wall time.
+fn row_result(run: Result<master::RunReport, master::RunError>, extra_wall: f64) -> RowResult {
+    let (report, error) = match run {
         Ok(r) => (r, None),
         Err(e) => {
             let msg = e.to_string();
             (*e.report, Some(msg))
         }
     };
+    let wall = report.wall_time_s + extra_wall;
     RowResult {
         status: report.status.as_str().into(),
         sim_time: report.sim_time_s,
-        wall_time: report.wall_time_s,
-        rtf: report.real_time_factor,
+        wall_time: wall,
+        rtf: if extra_wall > 0.0 && wall > 0.0 {
+            report.sim_time_s / wall
+        } else {
+            report.real_time_factor
+        },
         metrics: report.metrics,
         error,
     }
@@ -663,6 +1090,225 @@ mod tests {
         assert_eq!(one[0].sim_time, 2.0);
         assert!(one[3].error.as_deref().unwrap().contains("spring.kc"));
         assert!(one[0].metrics.contains_key("max_error_vs_analytic_m"));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// Status, simulated time (bits), metrics, error.
+    type Stripped = (String, u64, Map<String, Json>, Option<String>);
+
+    fn strip(r: &[RowResult]) -> Vec<Stripped> {
+        r.iter()
+            .map(|r| {
+                (
+                    r.status.clone(),
+                    r.sim_time.to_bits(),
+                    r.metrics.clone(),
+                    r.error.clone(),
+                )
+            })
+            .collect()
+    }
+
+    /// The bouncing ball (tunable restitution `e`) with a gated stop, if packaged.
+    fn ball(dir: &Path) -> Option<Scenario> {
+        let fmu = target_dir().join("fmu/BouncingBall.fmu");
+        if !fmu.is_file() {
+            return None;
+        }
+        std::fs::create_dir_all(dir).ok()?;
+        let file = dir.join("ball.toml");
+        let text = format!(
+            "name = \"ball\"\nstop_time = 4.0\n[step]\npolicy = \"variable\"\nsize = 0.05\n\
+             min_size = 0.0005\nrefine_when = [\"ball.h < 0.02\"]\n[stop]\n\
+             condition = \"ball.h < 0.3 and ball.v < 0\"\nafter = \"ball.bounces >= 2\"\n\
+             [output]\nvariables = [\"ball.h\", \"ball.v\", \"ball.bounces\"]\n\
+             [[fmu]]\nname = \"ball\"\npath = {:?}\n[fmu.parameters]\nh0 = 1.0\ne = 0.7\n",
+            fmu.display().to_string()
+        );
+        std::fs::write(&file, text).ok()?;
+        Scenario::load(&file).ok()
+    }
+
+    #[test]
+    fn branched_rows_equal_the_same_rows_without_the_shared_prefix() {
+        let dir = std::env::temp_dir().join(format!("xtask-branch-test-{}", std::process::id()));
+        let Some(sc) = ball(&dir) else {
+            eprintln!("skipped: BouncingBall.fmu not packaged");
+            return;
+        };
+        // Rows: unchanged, two restitutions, a shorter stop time, a bad cell.
+        let doe = parse_doe("ball.e,stop_time\n,\n0.5,\n0.9,\n,1.0\n0.9,0.2\nx,\n").unwrap();
+        for restore in [Restore::Initialized, Restore::Instantiated] {
+            let b = sweep_branched(&sc, &doe, 2, &dir.join("branched"), 0.3, restore).unwrap();
+            let u = sweep_unshared(&sc, &doe, 2, &dir.join("unshared"), 0.3).unwrap();
+            // Equal but for the wording of the error of the row that ends before the branch.
+            let (mut b_rows, mut u_rows) = (strip(&b.rows), strip(&u));
+            b_rows[4].3 = None;
+            u_rows[4].3 = None;
+            assert_eq!(b_rows, u_rows, "{restore:?}");
+            assert!(
+                u[4].error
+                    .as_deref()
+                    .unwrap()
+                    .contains("before the branch time")
+            );
+            assert!(b.time >= 0.3 && b.time < 0.36, "{}", b.time);
+            assert!(b.macro_steps > 0 && b.state_bytes > 0);
+            let status: Vec<&str> = b.rows.iter().map(|r| r.status.as_str()).collect();
+            assert_eq!(
+                status,
+                [
+                    "stopped",
+                    "stopped",
+                    "stopped",
+                    "completed",
+                    "error",
+                    "error"
+                ]
+            );
+            // The restitution changes the run after the branch.
+            let t = |i: usize| b.rows[i].sim_time;
+            assert!(t(1) < t(0) && t(0) < t(2), "{} {} {}", t(1), t(0), t(2));
+            assert_eq!(t(3), 1.0);
+            assert!(
+                b.rows[4]
+                    .error
+                    .as_deref()
+                    .unwrap()
+                    .contains("not before stop_time")
+            );
+            assert!(b.rows[5].error.as_deref().unwrap().contains("ball.e"));
+        }
+        // The unchanged row is the plain run from the start.
+        let plain = sweep(
+            &sc,
+            &parse_doe("ball.e\n\n").unwrap(),
+            &dir,
+            1,
+            &dir.join("plain"),
+        );
+        let plain = plain.unwrap();
+        let b = sweep_branched(
+            &sc,
+            &parse_doe("ball.e\n\n").unwrap(),
+            1,
+            &dir.join("one"),
+            0.3,
+            Restore::Initialized,
+        )
+        .unwrap();
+        assert_eq!(strip(&plain), strip(&b.rows));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn branched_columns_must_be_free_inputs_or_tunable_parameters() {
+        let dir = std::env::temp_dir().join(format!("xtask-branch-cols-{}", std::process::id()));
+        let Some(ball) = ball(&dir) else {
+            eprintln!("skipped: BouncingBall.fmu not packaged");
+            return;
+        };
+        let e = sweep_branched(
+            &ball,
+            &parse_doe("ball.h0\n2\n").unwrap(),
+            1,
+            &dir,
+            0.3,
+            Restore::Initialized,
+        )
+        .unwrap_err();
+        assert!(
+            e.contains("ball.h0") && e.contains("\"fixed\"") && e.contains("tunable"),
+            "{e}"
+        );
+        if let Some(osc) = oscillator() {
+            let e = sweep_branched(
+                &osc,
+                &parse_doe("mass.F\n1\n").unwrap(),
+                1,
+                &dir,
+                1.0,
+                Restore::Initialized,
+            )
+            .unwrap_err();
+            assert!(e.contains("mass.F") && e.contains("spring.F"), "{e}");
+        }
+        // A branch after the end of the base run.
+        let e = sweep_branched(
+            &ball,
+            &parse_doe("ball.e\n0.5\n").unwrap(),
+            1,
+            &dir,
+            100.0,
+            Restore::Initialized,
+        )
+        .unwrap_err();
+        assert!(e.contains("before the branch time"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// The four aircraft FMUs, if packaged.
+    fn autoland() -> Option<Scenario> {
+        let sc = Scenario::load(crate::run::scenario_path("autoland")).ok()?;
+        sc.fmus
+            .iter()
+            .all(|f| f.resolved_path().is_ok())
+            .then_some(sc)
+    }
+
+    /// Issue 7: the autoland continued from a branch on the glide path with no overrides is the
+    /// full run, bit for bit (every recorded time and value, the status, the metrics).
+    #[test]
+    fn autoland_from_a_branch_at_150_s_reproduces_the_full_run() {
+        let Some(sc) = autoland() else {
+            eprintln!("skipped: aircraft FMUs not packaged");
+            return;
+        };
+        let dir =
+            std::env::temp_dir().join(format!("xtask-autoland-branch-{}", std::process::id()));
+        let work_root = dir.join("work");
+        let sc = private_copies(&sc, &work_root).unwrap();
+        let options = || RunOptions {
+            progress: Some(false),
+            metrics: crate::metrics::hook(&sc.name),
+        };
+        let full = Simulation::new(&sc, work_root.join("full"))
+            .unwrap()
+            .run(dir.join("full"), &options())
+            .unwrap();
+        let mut r = Simulation::new(&sc, work_root.join("prefix"))
+            .unwrap()
+            .run_until(dir.join("prefix"), &options(), 150.0)
+            .unwrap();
+        let branch = r.branch.take().expect("paused at 150 s");
+        assert!((branch.time() - 150.0).abs() < 1e-6, "{}", branch.time());
+        let cont = Simulation::new(&sc, work_root.join("cont"))
+            .unwrap()
+            .run_from_initialized(&branch, dir.join("cont"), &options(), &[])
+            .unwrap();
+        assert_eq!(cont.status, full.status);
+        assert_eq!(cont.macro_steps, full.macro_steps);
+        assert_eq!(cont.series.columns, full.series.columns);
+        assert_eq!(cont.series.len(), full.series.len());
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert!(
+            bits(&cont.series.time) == bits(&full.series.time),
+            "times differ"
+        );
+        let n = full.series.columns.len();
+        if let Some(i) = (0..full.series.data.len())
+            .find(|&i| full.series.data[i].to_bits() != cont.series.data[i].to_bits())
+        {
+            panic!(
+                "{} differs at t = {}: {} vs {}",
+                full.series.columns[i % n],
+                full.series.time[i / n],
+                full.series.data[i],
+                cont.series.data[i]
+            );
+        }
+        assert_eq!(cont.metrics, full.metrics);
+        assert_eq!(full.metrics["touchdown"], Json::Bool(true));
         let _ = std::fs::remove_dir_all(&dir);
     }
 }

@@ -26,5 +26,7 @@ pub use model_description::{
 };
 pub use output::TimeSeries;
 pub use scenario::{Coupling, Scenario, StepPolicy};
-pub use simulation::{MetricsHook, RunError, RunOptions, RunReport, RunStatus, Simulation};
+pub use simulation::{
+    Branch, MetricsHook, Override, RunError, RunOptions, RunReport, RunStatus, Simulation,
+};
 pub use ssp::export_ssp;

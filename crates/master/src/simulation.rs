@@ -7,6 +7,11 @@
 //! step; connections become index triples copying between those buffers. The loop then makes
 //! one batched `fmi2Get*`/`fmi2Set*` call per FMU and type and allocates nothing (String
 //! connections are the exception: they are copied one by one through owned strings).
+//!
+//! Branch points: [`Simulation::run_until`] pauses the loop and saves a [`Branch`] (serialized
+//! FMU states, the master's buffers and loop state, the rows so far);
+//! [`Simulation::run_from`], [`Simulation::run_from_initialized`] and [`Simulation::resume`]
+//! continue the same loop from it with [`Override`]s.
 #![forbid(unsafe_code)]
 
 use std::collections::HashMap;
@@ -56,17 +61,23 @@ pub enum RunStatus {
         /// Time reached, s.
         time: f64,
     },
+    /// Paused at a branch point by [`Simulation::run_until`]; the FMUs were not terminated.
+    Paused {
+        /// Time of the branch point, s.
+        time: f64,
+    },
     /// An error ended the run (see [`RunError`]).
     Error,
 }
 
 impl RunStatus {
-    /// The summary spelling: `completed`, `stopped`, `terminated` or `error`.
+    /// The summary spelling: `completed`, `stopped`, `terminated`, `paused` or `error`.
     pub fn as_str(&self) -> &'static str {
         match self {
             RunStatus::Completed => "completed",
             RunStatus::Stopped { .. } => "stopped",
             RunStatus::Terminated { .. } => "terminated",
+            RunStatus::Paused { .. } => "paused",
             RunStatus::Error => "error",
         }
     }
@@ -110,6 +121,10 @@ pub struct RunReport {
     pub series: TimeSeries,
     /// Metrics returned by the [`MetricsHook`].
     pub metrics: Map<String, Json>,
+    /// The branch point saved by [`Simulation::run_until`] (status [`RunStatus::Paused`]).
+    pub branch: Option<Branch>,
+    /// The branch time, for a run continued by [`Simulation::run_from`], s.
+    pub branched_at: Option<f64>,
 }
 
 /// A failed run: the error plus everything recorded until then (already flushed to the CSV and
@@ -136,6 +151,222 @@ impl std::error::Error for RunError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         Some(&self.error)
     }
+}
+
+/// A value set on a run continued from a [`Branch`] ([`Simulation::run_from`]): an input that
+/// no connection drives, or a tunable parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Override {
+    /// Instance name.
+    pub instance: String,
+    /// Variable name.
+    pub variable: String,
+    /// The value (Integer values are accepted for Real variables).
+    pub value: Value,
+}
+
+impl Override {
+    /// `instance.variable = value`.
+    pub fn new(
+        instance: impl Into<String>,
+        variable: impl Into<String>,
+        value: impl Into<Value>,
+    ) -> Override {
+        Override {
+            instance: instance.into(),
+            variable: variable.into(),
+            value: value.into(),
+        }
+    }
+}
+
+/// A branch point: a run paused by [`Simulation::run_until`], from which
+/// [`Simulation::run_from`] continues any number of times, on any simulation built from the
+/// same scenario.
+///
+/// It holds, per instance, the FMU state serialized by the FMU (`fmi2GetFMUstate`,
+/// `fmi2SerializeFMUstate`) and the master's read and connected-input buffers; the loop state
+/// (time, macro-step count of the fixed-step grid, smallest and largest step, next output
+/// time, stop gate, crossing-prediction values, last step); the rows recorded so far; and the
+/// structure of the scenario (instances, GUIDs, connections, coupling, step, conditions,
+/// outputs) that a continuing simulation must share.
+#[derive(Clone)]
+pub struct Branch {
+    scenario: String,
+    structure: Vec<String>,
+    time: f64,
+    stop_time: f64,
+    nodes: Vec<BranchNode>,
+    steps: u64,
+    h_min: f64,
+    h_max: f64,
+    cursor: Cursor,
+    series: TimeSeries,
+    wall_time_s: f64,
+    id: u64,
+}
+
+#[derive(Clone, PartialEq)]
+struct BranchNode {
+    name: String,
+    fmu_state: Vec<u8>,
+    r_val: Vec<f64>,
+    i_val: Vec<i32>,
+    b_val: Vec<i32>,
+    ri_val: Vec<f64>,
+    ii_val: Vec<i32>,
+    bi_val: Vec<i32>,
+}
+
+impl Branch {
+    /// The scenario it was saved from.
+    pub fn scenario(&self) -> &str {
+        &self.scenario
+    }
+
+    /// Time of the branch point, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Macro steps taken up to the branch point.
+    pub fn macro_steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The rows recorded up to the branch point.
+    pub fn series(&self) -> &TimeSeries {
+        &self.series
+    }
+
+    /// The serialized FMU state of an instance.
+    pub fn fmu_state(&self, instance: &str) -> Option<&[u8]> {
+        self.nodes
+            .iter()
+            .find(|n| n.name == instance)
+            .map(|n| n.fmu_state.as_slice())
+    }
+
+    /// Total size of the serialized FMU states, bytes.
+    pub fn state_bytes(&self) -> usize {
+        self.nodes.iter().map(|n| n.fmu_state.len()).sum()
+    }
+
+    /// Wall time of the run that saved it (initialization and the macro steps to the branch), s.
+    pub fn wall_time_s(&self) -> f64 {
+        self.wall_time_s
+    }
+
+    /// A 64-bit FNV-1a hash of the scenario structure it needs.
+    pub fn fingerprint(&self) -> u64 {
+        fingerprint(&self.structure)
+    }
+}
+
+/// Equal saved states and loop states; the wall time and the identity used by
+/// [`Simulation::resume`] are not compared.
+impl PartialEq for Branch {
+    fn eq(&self, o: &Branch) -> bool {
+        self.scenario == o.scenario
+            && self.structure == o.structure
+            && self.time.to_bits() == o.time.to_bits()
+            && self.stop_time.to_bits() == o.stop_time.to_bits()
+            && self.nodes == o.nodes
+            && self.steps == o.steps
+            && self.h_min.to_bits() == o.h_min.to_bits()
+            && self.h_max.to_bits() == o.h_max.to_bits()
+            && self.cursor == o.cursor
+            && self.series == o.series
+    }
+}
+
+impl std::fmt::Debug for Branch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Branch")
+            .field("scenario", &self.scenario)
+            .field("time", &self.time)
+            .field("macro_steps", &self.steps)
+            .field(
+                "state_bytes",
+                &self
+                    .nodes
+                    .iter()
+                    .map(|n| (n.name.as_str(), n.fmu_state.len()))
+                    .collect::<Vec<_>>(),
+            )
+            .field("rows", &self.series.len())
+            .field("fingerprint", &format_args!("{:016x}", self.fingerprint()))
+            .finish()
+    }
+}
+
+fn fingerprint(lines: &[String]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in lines
+        .iter()
+        .flat_map(|l| l.bytes().chain(std::iter::once(b'\n')))
+    {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The loop state carried from one macro step to the next (besides time and step count).
+#[derive(Debug, Clone, PartialEq)]
+struct Cursor {
+    /// Index of the next output time `start + k · interval`.
+    next_out_k: u64,
+    /// The stop condition's `after` gate has held.
+    gate_open: bool,
+    /// Values at the start of the previous step of the terms used for crossing prediction
+    /// (gate terms, then stop terms).
+    prev: Vec<f64>,
+    /// The last macro step, s.
+    last_h: f64,
+}
+
+/// Where a run starts.
+#[derive(Clone, Copy)]
+enum Start<'a> {
+    /// Initialization at `start_time`; pause at the first macro-step end at `pause_at` or later.
+    Fresh { pause_at: Option<f64> },
+    /// A branch point, then the overrides.
+    Branch {
+        branch: &'a Branch,
+        overrides: &'a [Override],
+        restore: Restore,
+    },
+}
+
+/// How the instances get the state of a branch point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Restore {
+    /// Reset if they ran, then `fmi2DeSerializeFMUstate` + `fmi2SetFMUstate` in the
+    /// instantiated state.
+    Instantiated,
+    /// Initialised from the scenario as for a run, then the saved state set.
+    Initialized,
+    /// Still paused at this branch: nothing to restore.
+    InPlace,
+}
+
+impl Restore {
+    fn as_str(self) -> &'static str {
+        match self {
+            Restore::Instantiated => "instantiated",
+            Restore::Initialized => "initialized",
+            Restore::InPlace => "in place",
+        }
+    }
+}
+
+/// Identity of a saved branch, for [`Simulation::resume`].
+static BRANCH_IDS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
+fn at(mut e: FmiError, t: f64) -> Error {
+    e.time = Some(t);
+    Error::Fmi(e)
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -295,6 +526,8 @@ pub struct Simulation {
     after: Option<CCondition>,
     refine: Vec<CCondition>,
     ran: bool,
+    /// The branch this simulation is paused at (set by `run_until`, cleared by every run).
+    paused_at: Option<u64>,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -641,6 +874,7 @@ impl Simulation {
             after,
             refine,
             ran: false,
+            paused_at: None,
         })
     }
 
@@ -680,8 +914,129 @@ impl Simulation {
         out_dir: impl AsRef<Path>,
         options: &RunOptions,
     ) -> Result<RunReport, RunError> {
+        self.run_with(out_dir.as_ref(), options, Start::Fresh { pause_at: None })
+    }
+
+    /// Runs the scenario like [`Simulation::run`], but pauses at the end of the first macro step
+    /// that reaches `pause_at` (`t >= pause_at`, within 1e-9 of a macro step) and saves a
+    /// [`Branch`] there, in [`RunReport::branch`]; the status is [`RunStatus::Paused`] and
+    /// `fmi2Terminate` is not called. [`Simulation::run_from`] continues from the branch, on this
+    /// simulation or on another one built from the same scenario.
+    ///
+    /// If the run ends before `pause_at` (its stop condition, `stop_time`, an FMU terminating),
+    /// it ends as [`Simulation::run`] does and `branch` is `None`. Every FMU must declare
+    /// `canGetAndSetFMUstate` and `canSerializeFMUstate`.
+    pub fn run_until(
+        &mut self,
+        out_dir: impl AsRef<Path>,
+        options: &RunOptions,
+        pause_at: f64,
+    ) -> Result<RunReport, RunError> {
+        self.run_with(
+            out_dir.as_ref(),
+            options,
+            Start::Fresh {
+                pause_at: Some(pause_at),
+            },
+        )
+    }
+
+    /// Continues a run from a [`Branch`] saved by [`Simulation::run_until`], on this simulation
+    /// or on another one built from the same scenario (same instances, GUIDs, parameters,
+    /// connections, coupling, step, conditions and outputs; only `stop_time` may differ).
+    ///
+    /// Each instance is reset if it ran before and gets the saved state in the instantiated
+    /// state (`fmi2DeSerializeFMUstate`, `fmi2SetFMUstate`, `fmi2FreeFMUstate`), which FMI 2.0
+    /// allows; this needs FMUs whose serialized state is complete. The master's read and input
+    /// buffers, the macro-step count of the fixed-step grid, the output schedule, the stop gate
+    /// and the crossing prediction are restored. Then `overrides` are set: only inputs that no
+    /// connection drives and tunable parameters can be (others are refused with an error naming
+    /// the variable, its causality and variability); the outputs of the instances overridden
+    /// are read again and passed on, as an exchange at the branch time. The CSV starts with the
+    /// branch's rows, and the macro steps go on to `stop_time` or the stop condition, followed
+    /// by `fmi2Terminate`.
+    ///
+    /// With no overrides the result is bit-identical to the uninterrupted run. The FMUs keep the
+    /// stop time of the run that saved the branch (`fmi2SetupExperiment` is not called again),
+    /// so the scenario's `stop_time` must lie after the branch and not after that stop time.
+    ///
+    /// In the report, `macro_steps`, `min_step_s`, `max_step_s`, `sim_time_s` and the series
+    /// cover the whole run from `start_time`, as for an uninterrupted run; the wall times,
+    /// `fmu_step_time_s` and `real_time_factor` cover this continuation only.
+    pub fn run_from(
+        &mut self,
+        branch: &Branch,
+        out_dir: impl AsRef<Path>,
+        options: &RunOptions,
+        overrides: &[Override],
+    ) -> Result<RunReport, RunError> {
+        self.run_with(
+            out_dir.as_ref(),
+            options,
+            Start::Branch {
+                branch,
+                overrides,
+                restore: Restore::Instantiated,
+            },
+        )
+    }
+
+    /// [`Simulation::run_from`], but the instances are first initialised from the scenario
+    /// exactly as for a run (setup, parameters, `fmi2ExitInitializationMode`, the initial
+    /// exchange) and get the saved state afterwards (`fmi2SetFMUstate` is allowed after
+    /// initialization too). For FMUs whose serialized state holds the dynamic state only and
+    /// relies on the model built at initialization from the parameters (FlightControl refuses
+    /// the instantiated state; LandingGear and Actuators would fall back to their built-in
+    /// data there); the branch's fingerprint covers the parameters, so the model built here is
+    /// the one that saved the state. Costs one initialization per continuation.
+    pub fn run_from_initialized(
+        &mut self,
+        branch: &Branch,
+        out_dir: impl AsRef<Path>,
+        options: &RunOptions,
+        overrides: &[Override],
+    ) -> Result<RunReport, RunError> {
+        self.run_with(
+            out_dir.as_ref(),
+            options,
+            Start::Branch {
+                branch,
+                overrides,
+                restore: Restore::Initialized,
+            },
+        )
+    }
+
+    /// Continues the run this simulation paused at `branch` ([`Simulation::run_until`], with no
+    /// run since) in place: no FMU state is restored, the overrides are set and the macro steps
+    /// go on, as in [`Simulation::run_from`]. This is the uninterrupted run with values set at
+    /// the branch time, for comparing with continuations from a shared branch.
+    pub fn resume(
+        &mut self,
+        branch: &Branch,
+        out_dir: impl AsRef<Path>,
+        options: &RunOptions,
+        overrides: &[Override],
+    ) -> Result<RunReport, RunError> {
+        self.run_with(
+            out_dir.as_ref(),
+            options,
+            Start::Branch {
+                branch,
+                overrides,
+                restore: Restore::InPlace,
+            },
+        )
+    }
+
+    fn run_with(
+        &mut self,
+        out_dir: &Path,
+        options: &RunOptions,
+        start: Start<'_>,
+    ) -> Result<RunReport, RunError> {
         let wall_start = Instant::now();
-        let out_dir = out_dir.as_ref();
+        let paused_at = self.paused_at.take();
         let csv_path = out_dir.join(format!("{}.csv", self.scenario.name));
         let summary_path = out_dir.join(format!("{}.summary.json", self.scenario.name));
         let sc = &self.scenario;
@@ -705,22 +1060,32 @@ impl Simulation {
             h_max: 0.0,
             fmu_time: Duration::ZERO,
             loop_time: Duration::ZERO,
+            resumed_t: sc.start_time,
+            resumed_steps: 0,
+            branch: None,
         };
         let result = std::fs::create_dir_all(out_dir)
             .map_err(io_err(out_dir))
             .and_then(|()| CsvWriter::create(&csv_path, &self.columns))
             .and_then(|w| {
                 st.csv = Some(w);
-                self.execute(&mut st, options)
+                self.execute(&mut st, options, start, paused_at)
             });
         let flushed = st.csv.as_mut().map(|c| c.flush()).unwrap_or(Ok(()));
         let result = result.and_then(|status| flushed.map(|()| status));
         self.ran = true;
 
         let sim_time = st.t - self.scenario.start_time;
+        let simulated_here = st.t - st.resumed_t;
+        let steps_here = st.steps - st.resumed_steps;
         let wall = wall_start.elapsed().as_secs_f64();
         let loop_s = st.loop_time.as_secs_f64();
         let fmu_s = st.fmu_time.as_secs_f64();
+        let mut branch = st.branch.take();
+        if let Some(b) = &mut branch {
+            b.wall_time_s = wall;
+            self.paused_at = Some(b.id);
+        }
         let mut report = RunReport {
             scenario: self.scenario.name.clone(),
             status: result
@@ -733,7 +1098,7 @@ impl Simulation {
             wall_time_s: wall,
             loop_wall_time_s: loop_s,
             real_time_factor: if wall > 0.0 {
-                sim_time / wall
+                simulated_here / wall
             } else {
                 f64::INFINITY
             },
@@ -741,8 +1106,8 @@ impl Simulation {
             min_step_s: if st.steps > 0 { st.h_min } else { 0.0 },
             max_step_s: st.h_max,
             fmu_step_time_s: fmu_s,
-            master_overhead_per_step_s: if st.steps > 0 {
-                (loop_s - fmu_s).max(0.0) / st.steps as f64
+            master_overhead_per_step_s: if steps_here > 0 {
+                (loop_s - fmu_s).max(0.0) / steps_here as f64
             } else {
                 0.0
             },
@@ -750,11 +1115,16 @@ impl Simulation {
             summary_path: summary_path.clone(),
             series: st.series,
             metrics: Map::new(),
+            branch,
+            branched_at: match start {
+                Start::Branch { branch, .. } => Some(branch.time),
+                Start::Fresh { .. } => None,
+            },
         };
         if let Some(hook) = &options.metrics {
             report.metrics = hook(&report);
         }
-        let summary = summary_json(&self.scenario, &report, result.as_ref().err());
+        let summary = summary_json(&self.scenario, &report, result.as_ref().err(), start);
         let written = serde_json::to_string_pretty(&summary)
             .map_err(|e| Error::Invalid {
                 message: format!("cannot serialise the summary: {e}"),
@@ -775,16 +1145,65 @@ impl Simulation {
         }
     }
 
-    fn execute(&mut self, st: &mut LoopState, options: &RunOptions) -> Result<RunStatus, Error> {
+    /// Initialization (or a branch restored), the macro steps, then `fmi2Terminate` (or a
+    /// branch saved at the pause).
+    fn execute(
+        &mut self,
+        st: &mut LoopState,
+        options: &RunOptions,
+        start: Start<'_>,
+        paused_at: Option<u64>,
+    ) -> Result<RunStatus, Error> {
+        let (mut cursor, pause_at) = match start {
+            Start::Fresh { pause_at } => {
+                if let Some(tp) = pause_at {
+                    if tp.is_nan() {
+                        return Err(Error::Invalid {
+                            message: "the pause time is NaN".into(),
+                            location: None,
+                        });
+                    }
+                    self.check_state_support()?;
+                }
+                self.init_instances()?;
+                self.record(st, self.scenario.start_time)?;
+                (self.fresh_cursor(), pause_at)
+            }
+            Start::Branch {
+                branch,
+                overrides,
+                restore,
+            } => {
+                if restore == Restore::InPlace && paused_at != Some(branch.id) {
+                    return Err(Error::Invalid {
+                        message: format!(
+                            "resume: this simulation is not paused at the branch at t = {} s (it was not saved here, or the simulation ran since); use run_from",
+                            branch.time
+                        ),
+                        location: None,
+                    });
+                }
+                (self.restore(st, branch, overrides, restore)?, None)
+            }
+        };
+        let status = self.macro_steps(st, &mut cursor, options, pause_at)?;
+        if let RunStatus::Paused { .. } = status {
+            st.branch = Some(self.capture(st, cursor)?);
+            return Ok(status);
+        }
+        let t = st.t;
+        for node in &mut self.nodes {
+            node.inst.terminate().map_err(|e| at(e, t))?;
+        }
+        Ok(status)
+    }
+
+    /// Instantiated (or reset) to initialised: setup, parameters, the initial exchange.
+    fn init_instances(&mut self) -> Result<(), Error> {
         let start = self.scenario.start_time;
         let stop_time = self.scenario.stop_time;
         let tol = self.scenario.tolerance;
-        let at = |mut e: FmiError, t: f64| {
-            e.time = Some(t);
-            Error::Fmi(e)
-        };
 
-        // ---- initialization
         // With `init_order`, each instance is initialised in turn and gets the outputs of the
         // instances initialised before it as inputs while in initialization mode.
         let init_seq: Vec<usize> = match &self.scenario.init_order {
@@ -848,9 +1267,37 @@ impl Simulation {
         for i in 0..self.nodes.len() {
             self.set_inputs(i).map_err(|e| at(e, start))?;
         }
-        self.record(st, start)?;
+        Ok(())
+    }
 
-        // ---- macro steps
+    /// The loop state right after initialization.
+    fn fresh_cursor(&self) -> Cursor {
+        Cursor {
+            next_out_k: 1,
+            gate_open: self.after.as_ref().is_none_or(|a| self.holds(a)),
+            // Gate terms, then stop terms.
+            prev: self
+                .after
+                .iter()
+                .chain(self.stop.iter())
+                .flat_map(|c| c.terms.iter())
+                .map(|t| self.value(t.probe))
+                .collect(),
+            last_h: self.scenario.step.size,
+        }
+    }
+
+    /// The macro-step loop, from `st.t` to `stop_time`, the stop condition, an FMU terminating
+    /// or the pause time. Allocates nothing (String connections aside).
+    fn macro_steps(
+        &mut self,
+        st: &mut LoopState,
+        cur: &mut Cursor,
+        options: &RunOptions,
+        pause_at: Option<f64>,
+    ) -> Result<RunStatus, Error> {
+        let start = self.scenario.start_time;
+        let stop_time = self.scenario.stop_time;
         let step = &self.scenario.step;
         let (size, min_size, variable) = (
             step.size,
@@ -859,27 +1306,13 @@ impl Simulation {
         );
         let eps = size * 1e-9;
         let interval = self.scenario.output.interval;
-        let mut next_out_k: u64 = 1;
-        let mut gate_open = self.after.is_none();
-        if let Some(a) = &self.after {
-            gate_open = self.holds(a);
-        }
-        // Values at the start of the previous step of the terms used for crossing prediction
-        // (gate terms, then stop terms).
         let n_gate = self.after.as_ref().map_or(0, |c| c.terms.len());
-        let mut prev: Vec<f64> = self
-            .after
-            .iter()
-            .chain(self.stop.iter())
-            .flat_map(|c| c.terms.iter())
-            .map(|t| self.value(t.probe))
-            .collect();
-        let mut last_h = size;
-        let mut progress = Progress::new(options.progress, &self.scenario.name, start, stop_time);
+        let order = self.scenario.order.clone();
+        let mut progress = Progress::new(options.progress, &self.scenario.name, st.t, stop_time);
         let coupling = self.scenario.coupling;
         let loop_start = Instant::now();
         let mut status = RunStatus::Completed;
-        let mut t = start;
+        let mut t = st.t;
         let mut recorded_last = true;
 
         while t < stop_time - eps {
@@ -889,7 +1322,7 @@ impl Simulation {
                 if self.refine.iter().any(|c| self.holds(c)) {
                     h = min_size;
                 }
-                let (cond, offset) = if gate_open {
+                let (cond, offset) = if cur.gate_open {
                     (self.stop.as_ref(), n_gate)
                 } else {
                     (self.after.as_ref(), 0)
@@ -898,7 +1331,7 @@ impl Simulation {
                     for (k, term) in cond.terms.iter().enumerate() {
                         let x = self.value(term.probe);
                         if let Some(tc) =
-                            time_to_cross(term.op, x, prev[offset + k], term.value, last_h)
+                            time_to_cross(term.op, x, cur.prev[offset + k], term.value, cur.last_h)
                         {
                             if tc < h {
                                 h = tc.max(min_size);
@@ -921,7 +1354,7 @@ impl Simulation {
                 let mut k = 0;
                 for c in self.after.iter().chain(self.stop.iter()) {
                     for term in &c.terms {
-                        prev[k] = self.value(term.probe);
+                        cur.prev[k] = self.value(term.probe);
                         k += 1;
                     }
                 }
@@ -957,13 +1390,13 @@ impl Simulation {
             st.h_max = st.h_max.max(h);
             t = t_next;
             st.t = t;
-            last_h = h;
+            cur.last_h = h;
 
             // Conditions.
-            if !gate_open {
-                gate_open = self.after.as_ref().is_some_and(|a| self.holds(a));
+            if !cur.gate_open {
+                cur.gate_open = self.after.as_ref().is_some_and(|a| self.holds(a));
             }
-            if gate_open {
+            if cur.gate_open {
                 if let Some(stop) = &self.stop {
                     if self.holds(stop) {
                         status = RunStatus::Stopped {
@@ -978,9 +1411,9 @@ impl Simulation {
             let due = match interval {
                 None => true,
                 Some(iv) => {
-                    let due = t >= start + next_out_k as f64 * iv - eps;
-                    while t >= start + next_out_k as f64 * iv - eps {
-                        next_out_k += 1;
+                    let due = t >= start + cur.next_out_k as f64 * iv - eps;
+                    while t >= start + cur.next_out_k as f64 * iv - eps {
+                        cur.next_out_k += 1;
                     }
                     due
                 }
@@ -993,18 +1426,305 @@ impl Simulation {
             if status != RunStatus::Completed {
                 break;
             }
+            // Pause (the branch point): not at the last step, which completes the run.
+            if pause_at.is_some_and(|tp| t >= tp - eps) && t < stop_time - eps {
+                status = RunStatus::Paused { time: t };
+                break;
+            }
             progress.update(t);
         }
-        if !recorded_last {
+        if !recorded_last && !matches!(status, RunStatus::Paused { .. }) {
             self.record(st, t)?;
         }
         st.loop_time = loop_start.elapsed();
         progress.finish(t);
-
-        for node in &mut self.nodes {
-            node.inst.terminate().map_err(|e| at(e, t))?;
-        }
         Ok(status)
+    }
+
+    /// Every FMU must be able to save and serialize its state for a branch point.
+    fn check_state_support(&self) -> Result<(), Error> {
+        for node in &self.nodes {
+            let md = node.inst.model_description();
+            let ok = md
+                .co_simulation
+                .as_ref()
+                .is_some_and(|c| c.can_get_and_set_fmu_state && c.can_serialize_fmu_state);
+            if !ok {
+                return Err(Error::Invalid {
+                    message: format!(
+                        "instance \"{}\" ({}) does not declare canGetAndSetFMUstate and canSerializeFMUstate: no branch point can be saved",
+                        node.name, md.model_name
+                    ),
+                    location: None,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Saves the branch point: every FMU's serialized state and the master's loop state.
+    fn capture(&mut self, st: &LoopState, cur: Cursor) -> Result<Branch, Error> {
+        let t = st.t;
+        let structure = self.structure();
+        let mut nodes = Vec::with_capacity(self.nodes.len());
+        for node in &mut self.nodes {
+            let state = node.inst.get_fmu_state().map_err(|e| at(e, t))?;
+            let bytes = node.inst.serialize_fmu_state(&state);
+            let freed = node.inst.free_fmu_state(state);
+            let bytes = bytes.map_err(|e| at(e, t))?;
+            freed.map_err(|e| at(e, t))?;
+            nodes.push(BranchNode {
+                name: node.name.clone(),
+                fmu_state: bytes,
+                r_val: node.r_val.clone(),
+                i_val: node.i_val.clone(),
+                b_val: node.b_val.clone(),
+                ri_val: node.ri_val.clone(),
+                ii_val: node.ii_val.clone(),
+                bi_val: node.bi_val.clone(),
+            });
+        }
+        Ok(Branch {
+            scenario: self.scenario.name.clone(),
+            structure,
+            time: t,
+            stop_time: self.scenario.stop_time,
+            nodes,
+            steps: st.steps,
+            h_min: st.h_min,
+            h_max: st.h_max,
+            cursor: cur,
+            series: st.series.clone(),
+            wall_time_s: 0.0,
+            id: BRANCH_IDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        })
+    }
+
+    /// What a branch must share with the simulation that continues it, one line per item:
+    /// the scenario name, the instances, GUIDs and parameters, connections, order, coupling,
+    /// step, start time, tolerance, conditions and recorded columns (not `stop_time`).
+    fn structure(&self) -> Vec<String> {
+        let sc = &self.scenario;
+        let mut s = vec![format!("scenario {}", sc.name)];
+        for n in &self.nodes {
+            let md = n.inst.model_description();
+            s.push(format!("instance {} {} {}", n.name, md.model_name, md.guid));
+            for (name, value, _) in &n.params {
+                s.push(format!("parameter {}.{name} = {value:?}", n.name));
+            }
+        }
+        for c in &sc.connections {
+            s.push(format!("connection {} -> {}", c.from, c.to));
+        }
+        s.push(format!("order {:?}", sc.order));
+        s.push(format!("init_order {:?}", sc.init_order));
+        s.push(format!("coupling {}", sc.coupling.as_str()));
+        s.push(format!(
+            "step {} {} {}",
+            sc.step.policy.as_str(),
+            sc.step.size,
+            sc.step.min_size
+        ));
+        for r in &self.refine {
+            s.push(format!("refine_when {}", r.text));
+        }
+        s.push(format!("start_time {}", sc.start_time));
+        s.push(format!("tolerance {:?}", sc.tolerance));
+        if let Some(c) = &self.stop {
+            s.push(format!("stop {}", c.text));
+        }
+        if let Some(c) = &self.after {
+            s.push(format!("after {}", c.text));
+        }
+        s.push(format!("output interval {:?}", sc.output.interval));
+        s.push(format!("output {}", self.columns.join(",")));
+        s
+    }
+
+    /// Restores a branch point and applies the overrides; the loop state to continue with.
+    fn restore(
+        &mut self,
+        st: &mut LoopState,
+        branch: &Branch,
+        overrides: &[Override],
+        restore: Restore,
+    ) -> Result<Cursor, Error> {
+        let t = branch.time;
+        let mine = self.structure();
+        if mine != branch.structure {
+            let diff = mine
+                .iter()
+                .zip(&branch.structure)
+                .find(|(a, b)| a != b)
+                .map(|(a, b)| format!("here `{a}`, in the branch `{b}`"))
+                .unwrap_or_else(|| {
+                    format!(
+                        "{} items here, {} in the branch",
+                        mine.len(),
+                        branch.structure.len()
+                    )
+                });
+            return Err(Error::Invalid {
+                message: format!(
+                    "the branch (scenario \"{}\", t = {t} s, fingerprint {:016x}) was saved from a differently built scenario (fingerprint here {:016x}): {diff}",
+                    branch.scenario,
+                    branch.fingerprint(),
+                    fingerprint(&mine)
+                ),
+                location: None,
+            });
+        }
+        if self.scenario.stop_time <= t + self.scenario.step.size * 1e-9 {
+            return Err(Error::Invalid {
+                message: format!(
+                    "the branch at t = {t} s is not before stop_time = {} s",
+                    self.scenario.stop_time
+                ),
+                location: None,
+            });
+        }
+        if self.scenario.stop_time > branch.stop_time {
+            return Err(Error::Invalid {
+                message: format!(
+                    "stop_time = {} s is after the stop time {} s that the FMUs were set up with (fmi2SetupExperiment) in the run that saved the branch",
+                    self.scenario.stop_time, branch.stop_time
+                ),
+                location: None,
+            });
+        }
+        let overrides = self.resolve_overrides(overrides)?;
+
+        // The rows recorded before the branch.
+        st.series.time.extend_from_slice(&branch.series.time);
+        st.series.data.extend_from_slice(&branch.series.data);
+        if let Some(csv) = st.csv.as_mut() {
+            for r in 0..branch.series.len() {
+                csv.write_row(branch.series.time[r], branch.series.row(r))?;
+            }
+        }
+        st.t = t;
+        st.resumed_t = t;
+        st.steps = branch.steps;
+        st.resumed_steps = branch.steps;
+        st.h_min = branch.h_min;
+        st.h_max = branch.h_max;
+
+        if restore == Restore::Initialized {
+            self.init_instances()?;
+        }
+        if restore != Restore::InPlace {
+            let reset = self.ran && restore == Restore::Instantiated;
+            for (node, saved) in self.nodes.iter_mut().zip(&branch.nodes) {
+                node.inst.set_error_time(Some(t));
+                if reset {
+                    node.inst.reset().map_err(|e| at(e, t))?;
+                }
+                let state = node
+                    .inst
+                    .deserialize_fmu_state(&saved.fmu_state)
+                    .map_err(|e| at(e, t))?;
+                let set = node.inst.set_fmu_state(&state);
+                let freed = node.inst.free_fmu_state(state);
+                set.map_err(|e| at(e, t))?;
+                freed.map_err(|e| at(e, t))?;
+                node.r_val.copy_from_slice(&saved.r_val);
+                node.i_val.copy_from_slice(&saved.i_val);
+                node.b_val.copy_from_slice(&saved.b_val);
+                node.ri_val.copy_from_slice(&saved.ri_val);
+                node.ii_val.copy_from_slice(&saved.ii_val);
+                node.bi_val.copy_from_slice(&saved.bi_val);
+            }
+        }
+
+        // Overrides, then an exchange at the branch time from the instances overridden.
+        let mut touched: Vec<usize> = Vec::new();
+        for (i, name, value) in overrides {
+            self.nodes[i]
+                .inst
+                .set_value(&name, value)
+                .map_err(|e| match e {
+                    Error::Fmi(f) => at(f, t),
+                    other => other,
+                })?;
+            if !touched.contains(&i) {
+                touched.push(i);
+            }
+        }
+        for i in touched {
+            self.get_outputs(i).map_err(|e| at(e, t))?;
+            self.scatter(i).map_err(|e| at(e, t))?;
+        }
+        Ok(branch.cursor.clone())
+    }
+
+    /// Checks overrides against the model descriptions: inputs no connection drives and tunable
+    /// parameters, with a value of the variable's type.
+    fn resolve_overrides(
+        &self,
+        overrides: &[Override],
+    ) -> Result<Vec<(usize, String, Value)>, Error> {
+        let mut out = Vec::with_capacity(overrides.len());
+        for o in overrides {
+            let i = self
+                .nodes
+                .iter()
+                .position(|n| n.name == o.instance)
+                .ok_or_else(|| Error::UnknownInstance {
+                    name: o.instance.clone(),
+                    known: self.nodes.iter().map(|n| n.name.clone()).collect(),
+                    location: None,
+                })?;
+            let node = &self.nodes[i];
+            let var = node.inst.variable(&o.variable)?;
+            let what = format!("{}.{}", o.instance, o.variable);
+            let settable = var.causality == Causality::Input
+                || (var.causality == Causality::Parameter
+                    && var.variability == Variability::Tunable);
+            if !settable {
+                return Err(Error::Invalid {
+                    message: format!(
+                        "override {what}: causality \"{}\", variability \"{}\" cannot be set after initialization; only inputs and tunable parameters can",
+                        var.causality, var.variability
+                    ),
+                    location: None,
+                });
+            }
+            let fits = matches!(
+                (var.var_type.access_type(), &o.value),
+                (VarType::Real, Value::Real(_) | Value::Integer(_))
+                    | (VarType::Integer, Value::Integer(_))
+                    | (VarType::Boolean, Value::Boolean(_))
+                    | (VarType::String, Value::String(_))
+            );
+            if !fits {
+                return Err(Error::TypeMismatch {
+                    what: format!("override {what}"),
+                    expected: var.var_type,
+                    found: o.value.type_name().to_owned(),
+                    location: None,
+                });
+            }
+            let vr = var.value_reference;
+            let connected = match kind_of(var.var_type) {
+                Some(Kind::Real) => node.ri_vr.contains(&vr),
+                Some(Kind::Int) => node.ii_vr.contains(&vr),
+                Some(Kind::Bool) => node.bi_vr.contains(&vr),
+                None => self
+                    .links
+                    .iter()
+                    .any(|l| l.string.iter().any(|s| s.dst_node == i && s.dst_vr == vr)),
+            };
+            if connected {
+                return Err(Error::Invalid {
+                    message: format!(
+                        "override {what}: a connected input, which the master writes from its connection before every step"
+                    ),
+                    location: None,
+                });
+            }
+            out.push((i, o.variable.clone(), o.value.clone()));
+        }
+        Ok(out)
     }
 
     /// `fmi2DoStep` on one node; `Some(status)` when the FMU asked to terminate.
@@ -1157,6 +1877,11 @@ struct LoopState {
     h_max: f64,
     fmu_time: Duration,
     loop_time: Duration,
+    /// Time and macro-step count this call started its loop from (the start, or a branch).
+    resumed_t: f64,
+    resumed_steps: u64,
+    /// The branch point saved at a pause.
+    branch: Option<Branch>,
 }
 
 /// Predicted time until `x op c` becomes true, from the rate over the last step; `None` if it
@@ -1175,7 +1900,12 @@ fn time_to_cross(op: CmpOp, x: f64, x_prev: f64, c: f64, last_h: f64) -> Option<
     (approaching && rate.is_finite()).then(|| gap / rate)
 }
 
-fn summary_json(scenario: &Scenario, r: &RunReport, error: Option<&Error>) -> Json {
+fn summary_json(
+    scenario: &Scenario,
+    r: &RunReport,
+    error: Option<&Error>,
+    start: Start<'_>,
+) -> Json {
     let finite = |x: f64| if x.is_finite() { json!(x) } else { Json::Null };
     let mut s = json!({
         "scenario": r.scenario,
@@ -1215,6 +1945,45 @@ fn summary_json(scenario: &Scenario, r: &RunReport, error: Option<&Error>) -> Js
             );
         }
         _ => {}
+    }
+    if let Some(b) = &r.branch {
+        obj.insert(
+            "branch".into(),
+            json!({
+                "time_s": b.time,
+                "macro_steps": b.steps,
+                "rows": b.series.len(),
+                "fingerprint": format!("{:016x}", b.fingerprint()),
+                "state_bytes": b.nodes.iter().map(|n| (n.name.clone(), json!(n.fmu_state.len()))).collect::<Map<String, Json>>(),
+            }),
+        );
+    }
+    if let Start::Branch {
+        branch,
+        overrides,
+        restore,
+    } = start
+    {
+        let value = |v: &Value| match v {
+            Value::Real(x) => finite(*x),
+            Value::Integer(i) => json!(i),
+            Value::Boolean(b) => json!(b),
+            Value::String(s) => json!(s),
+        };
+        obj.insert(
+            "branched_from".into(),
+            json!({
+                "time_s": branch.time,
+                "macro_steps": branch.steps,
+                "rows": branch.series.len(),
+                "fingerprint": format!("{:016x}", branch.fingerprint()),
+                "restore": restore.as_str(),
+                "overrides": overrides
+                    .iter()
+                    .map(|o| (format!("{}.{}", o.instance, o.variable), value(&o.value)))
+                    .collect::<Map<String, Json>>(),
+            }),
+        );
     }
     if let Some(e) = error {
         obj.insert("status".into(), json!("error"));
