@@ -10,7 +10,7 @@
 
 use crate::config::ActuatorConfig;
 use crate::force_fight::ForceFightCase;
-use crate::system::{ActuatorSystem, Inputs, N_SURFACES};
+use crate::system::{ActuatorSystem, Inputs, N_SURFACES, Surface};
 use crate::variables::{VARIABLES, vr};
 use build_fmu::{
     CoSimModel, DefaultExperiment, FmuError, InstantiateContext, Log, ModelInfo, StepOk, Values,
@@ -179,6 +179,28 @@ impl CoSimModel for Actuators {
         ff.delay = v.real[vr::FF_DELAY as usize];
         ff.offset = v.real[vr::FF_OFFSET as usize];
         ff.runaway_rate = v.real[vr::FF_RUNAWAY_RATE as usize];
+        if !v.boolean[vr::DUAL_EMA as usize] {
+            if ff.case != ForceFightCase::None {
+                return Err(FmuError::Error(format!(
+                    "ff.case = {} needs the dual-EMA right aileron (aileron_right.dual_ema = true)",
+                    v.int[vr::FF_CASE as usize]
+                )));
+            }
+            let left = Surface::ALL
+                .iter()
+                .position(|s| *s == Surface::AileronLeft)
+                .expect("left aileron");
+            let right = Surface::ALL
+                .iter()
+                .position(|s| *s == Surface::AileronRight)
+                .expect("right aileron");
+            cfg.surfaces[right] = cfg.surfaces[left];
+            log.event(
+                "right aileron: the left aileron's filter actuator (aileron_right.dual_ema = false)"
+                    .to_string(),
+            );
+        }
+        let ff = &mut cfg.force_fight;
         if ff.case != ForceFightCase::None {
             log.event(format!(
                 "EMA 2 force-fight case {:?} from t = {} s",

@@ -96,6 +96,8 @@ pub mod vr {
     pub const FF_CASE: u32 = 0;
     /// Number of Real variables.
     pub const N_REAL: usize = 40;
+    /// `aileron_right.dual_ema` (Boolean).
+    pub const DUAL_EMA: u32 = 0;
 }
 
 /// The variable table.
@@ -346,4 +348,8 @@ pub const VARIABLES: &[VarSpec] = &[
         .start_int(0)
         .range(0.0, 6.0)
         .describe("Force-fight case of EMA 2: 0 none, 1 gain difference, 2 time delay, 3 position offset, 4 stuck, 5 runaway up, 6 runaway down"),
+    VarSpec::boolean("aileron_right.dual_ema", vr::DUAL_EMA)
+        .parameter()
+        .start_bool(true)
+        .describe("Right aileron as in the data file (two EMAs on the flexible surface); false: the left aileron's filter actuator (same travel), the ema*/aileron.* outputs stay 0 and ff.case must be 0 — for runs that do not study the aileron actuators"),
 ];
