@@ -125,3 +125,44 @@ fn two_threads_give_the_series_of_a_run_alone() {
     assert_bit_identical(&alone, &a, "thread a");
     assert_bit_identical(&alone, &b, "thread b");
 }
+
+/// Set (or replace) a parameter of instance `inst` in the scenario.
+fn set_param(sc: &mut Scenario, inst: &str, name: &str, value: master::scenario::ParamValue) {
+    use master::scenario::Located;
+    let i = sc.instance_index(inst).expect("instance");
+    let f = &mut sc.fmus[i];
+    f.parameters.retain(|p| p.value.0 != name);
+    f.parameters.push(Located {
+        value: (name.into(), value),
+        location: f.location.clone(),
+    });
+}
+
+/// FMU states serialized at a branch point and deserialized into freshly instantiated
+/// instances (never initialised): every FMU rebuilds what its initialisation derives from
+/// the parameters (FlightControl its mission and trajectory, LandingGear its runway
+/// condition, Actuators its force-fight case), so the continued run equals the
+/// uninterrupted one bit for bit, with non-default parameters that a default rebuild
+/// would get wrong: a runaway of EMA 2 and a wet runway (RCAM 2).
+#[test]
+fn states_restored_into_fresh_instances_continue_bit_identically() {
+    use master::scenario::ParamValue;
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let mut sc = scenario("rto");
+    set_param(&mut sc, "actuators", "ff.case", ParamValue::Integer(5));
+    set_param(&mut sc, "actuators", "ff.start_time", ParamValue::Real(5.0));
+    set_param(&mut sc, "gear", "runway.rcam", ParamValue::Integer(2));
+    let full = run_alone(&sc, "restore-full");
+    let (w, out) = work("restore-prefix");
+    let mut prefix = Simulation::new(&sc, &w).unwrap_or_else(|e| panic!("{e}"));
+    let paused = prefix
+        .run_until(&out, &quiet(), 20.0)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let branch = paused.branch.as_ref().expect("a branch at 20 s");
+    let (w2, out2) = work("restore-continued");
+    let mut fresh = Simulation::new(&sc, &w2).unwrap_or_else(|e| panic!("{e}"));
+    let cont = fresh
+        .run_from(branch, &out2, &quiet(), &[])
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_bit_identical(&full, &cont.series, "restored into fresh instances");
+}

@@ -805,6 +805,14 @@ impl<M: CoSimModel> Instance<M> {
         let mut values = self.values.clone();
         values.load(&mut r).map_err(e)?;
         let mut model = self.model.clone();
+        if matches!(
+            core.state,
+            FsmState::StepComplete | FsmState::StepFailed | FsmState::Terminated
+        ) {
+            model
+                .prepare_restore(&values)
+                .map_err(|m| format!("cannot rebuild the model for the saved state: {m}"))?;
+        }
         model.load(&mut r).map_err(e)?;
         if r.remaining() != 0 {
             return Err(format!(

@@ -229,6 +229,18 @@ pub trait CoSimModel: Clone + Send + Snapshot + 'static {
         log: &mut Log,
     ) -> Result<(), FmuError>;
 
+    /// A serialized FMU state saved after initialization is being deserialized
+    /// (`fmi2DeSerializeFMUstate`), possibly into an instance that was never
+    /// initialized or was initialized with other parameters: rebuild what
+    /// [`CoSimModel::exit_initialization`] derives from the parameters (data files,
+    /// configuration), from the saved `values`, without computing an initial
+    /// condition. [`Snapshot::load`] then reads the saved dynamic state into it. The
+    /// default does nothing: right for models whose snapshot carries everything.
+    fn prepare_restore(&mut self, values: &Values) -> Result<(), String> {
+        let _ = values;
+        Ok(())
+    }
+
     /// Recompute outputs with direct feed-through after inputs changed. Called
     /// lazily before outputs are read. The default does nothing (no feed-through).
     fn update_outputs(&mut self, _values: &mut Values) {}

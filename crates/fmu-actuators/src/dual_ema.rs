@@ -140,14 +140,18 @@ impl StepCache {
     /// The constants of `p` for the sub-step `h`, computed on a change only.
     /// A master's communication step t_{k+1} − t_k carries the rounding of
     /// t_k (relative to a 10 ms step: ≈ 3e-12 at 150 s, 2e-10 after 3 h), so
-    /// a sub-step within 1e-9 relative reuses the cached constants with their
-    /// own h (the sub-steps are then up to 1e-9 relative longer or shorter
-    /// than dt/n, far below any modelling error; time itself is kept from dt).
+    /// the constants are those of `h` with its last 22 mantissa bits cleared
+    /// (relative 2⁻³⁰ ≈ 9.3e-10): jittered steps share them, the sub-steps are
+    /// then up to 1e-9 relative longer or shorter than dt/n (far below any
+    /// modelling error; time itself is kept from dt), and the constants stay a
+    /// function of `h` alone, so a restored FMU state (whose cache starts
+    /// empty) continues bit for bit.
     fn get(&mut self, p: &EmaParams, h: f64) -> EmaStepConsts {
+        let hc = f64::from_bits(h.to_bits() & !((1u64 << 22) - 1));
         match &self.0 {
-            Some((q, k)) if (k.h - h).abs() <= 1e-9 * h && q == p => *k,
+            Some((q, k)) if k.h.to_bits() == hc.to_bits() && q == p => *k,
             _ => {
-                let k = EmaStepConsts::new(p, h);
+                let k = EmaStepConsts::new(p, hc);
                 self.0 = Some((*p, k));
                 k
             }
@@ -424,8 +428,16 @@ mod tests {
         let jittered = h * (1.0 + 2e-10);
         s.advance(0.01, 0.02, 4000.0, 0.3, 0.01, &ff, jittered, 100);
         assert_eq!(s.cache.0.map(|(_, k)| k.h.to_bits()), cached);
-        // A real change of the sub-step recomputes.
+        // A real change of the sub-step recomputes (the constants belong to h with
+        // its last 22 mantissa bits cleared: 2.5e-10 relative for 5e-5).
         s.advance(0.02, 0.02, 4000.0, 0.3, 0.02, &ff, 5e-5, 200);
-        assert_eq!(s.cache.0.map(|(_, k)| k.h), Some(5e-5));
+        let k = s.cache.0.map(|(_, k)| k.h).unwrap();
+        assert!(((k - 5e-5) / 5e-5).abs() < 1e-9 && k != h);
+        // A function of h alone: a fresh surface given the jittered step caches the
+        // same constants as one that saw the exact step first (a restored state
+        // starts with an empty cache).
+        let mut fresh = DualEmaSurface::new(p, 0.2);
+        fresh.advance(0.0, 0.01, 4000.0, 0.3, 0.0, &ff, jittered, 100);
+        assert_eq!(fresh.cache.0.map(|(_, k)| k.h.to_bits()), cached);
     }
 }

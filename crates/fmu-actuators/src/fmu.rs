@@ -89,6 +89,51 @@ impl Actuators {
         self.inputs.mach = v.real[vr::MACH as usize];
     }
 
+    /// The configuration of the parameters in `v`: the data file's with the force-fight
+    /// parameters and the right-aileron model switch applied.
+    fn config(&self, v: &Values, mut log: Option<&mut Log>) -> Result<ActuatorConfig, FmuError> {
+        let mut cfg = (*self.cfg).clone();
+        let ff = &mut cfg.force_fight;
+        ff.case = ForceFightCase::from_index(i64::from(v.int[vr::FF_CASE as usize]))
+            .map_err(|e| FmuError::Error(format!("ff.case: {e}")))?;
+        ff.start_time = v.real[vr::FF_START_TIME as usize];
+        ff.gain = v.real[vr::FF_GAIN as usize];
+        ff.delay = v.real[vr::FF_DELAY as usize];
+        ff.offset = v.real[vr::FF_OFFSET as usize];
+        ff.runaway_rate = v.real[vr::FF_RUNAWAY_RATE as usize];
+        if !v.boolean[vr::DUAL_EMA as usize] {
+            if ff.case != ForceFightCase::None {
+                return Err(FmuError::Error(format!(
+                    "ff.case = {} needs the dual-EMA right aileron (aileron_right.dual_ema = true)",
+                    v.int[vr::FF_CASE as usize]
+                )));
+            }
+            let left = Surface::ALL
+                .iter()
+                .position(|s| *s == Surface::AileronLeft)
+                .expect("left aileron");
+            let right = Surface::ALL
+                .iter()
+                .position(|s| *s == Surface::AileronRight)
+                .expect("right aileron");
+            cfg.surfaces[right] = cfg.surfaces[left];
+            if let Some(log) = log.as_deref_mut() {
+                log.event(
+                    "right aileron: the left aileron's filter actuator (aileron_right.dual_ema = false)"
+                        .to_string(),
+                );
+            }
+        }
+        let ff = &mut cfg.force_fight;
+        if let (true, Some(log)) = (ff.case != ForceFightCase::None, log) {
+            log.event(format!(
+                "EMA 2 force-fight case {:?} from t = {} s",
+                ff.case, ff.start_time
+            ));
+        }
+        Ok(cfg)
+    }
+
     fn write_outputs(&self, v: &mut Values) {
         let o = self.sys.outputs();
         for (r, s) in SURF_VR.iter().zip(o.surface) {
@@ -164,49 +209,21 @@ impl CoSimModel for Actuators {
         Ok(Self::from_config(cfg))
     }
 
+    fn prepare_restore(&mut self, v: &Values) -> Result<(), String> {
+        // Force-fight parameters, sub-step and the surfaces' models come from the
+        // parameters; the snapshot carries the surfaces' states.
+        let cfg = self.config(v, None).map_err(|e| e.to_string())?;
+        self.sys = ActuatorSystem::new(&cfg);
+        Ok(())
+    }
+
     fn exit_initialization(
         &mut self,
         v: &mut Values,
         start_time: f64,
         log: &mut Log,
     ) -> Result<(), FmuError> {
-        let mut cfg = (*self.cfg).clone();
-        let ff = &mut cfg.force_fight;
-        ff.case = ForceFightCase::from_index(i64::from(v.int[vr::FF_CASE as usize]))
-            .map_err(|e| FmuError::Error(format!("ff.case: {e}")))?;
-        ff.start_time = v.real[vr::FF_START_TIME as usize];
-        ff.gain = v.real[vr::FF_GAIN as usize];
-        ff.delay = v.real[vr::FF_DELAY as usize];
-        ff.offset = v.real[vr::FF_OFFSET as usize];
-        ff.runaway_rate = v.real[vr::FF_RUNAWAY_RATE as usize];
-        if !v.boolean[vr::DUAL_EMA as usize] {
-            if ff.case != ForceFightCase::None {
-                return Err(FmuError::Error(format!(
-                    "ff.case = {} needs the dual-EMA right aileron (aileron_right.dual_ema = true)",
-                    v.int[vr::FF_CASE as usize]
-                )));
-            }
-            let left = Surface::ALL
-                .iter()
-                .position(|s| *s == Surface::AileronLeft)
-                .expect("left aileron");
-            let right = Surface::ALL
-                .iter()
-                .position(|s| *s == Surface::AileronRight)
-                .expect("right aileron");
-            cfg.surfaces[right] = cfg.surfaces[left];
-            log.event(
-                "right aileron: the left aileron's filter actuator (aileron_right.dual_ema = false)"
-                    .to_string(),
-            );
-        }
-        let ff = &mut cfg.force_fight;
-        if ff.case != ForceFightCase::None {
-            log.event(format!(
-                "EMA 2 force-fight case {:?} from t = {} s",
-                ff.case, ff.start_time
-            ));
-        }
+        let cfg = self.config(v, Some(log))?;
         self.sys = ActuatorSystem::new(&cfg);
         self.read_inputs(v);
         self.sys.initialize(start_time, &self.inputs);

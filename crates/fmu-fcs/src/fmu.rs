@@ -152,6 +152,25 @@ fn valid_name(name: &str) -> bool {
 }
 
 impl FlightControl {
+    /// The FCS of the parameters in `v`: the mission file `missions/<mission>.toml` from
+    /// the resources, the trajectory and the parameters (no initial state).
+    fn build(&self, v: &Values) -> Result<Fcs, FmuError> {
+        let name = v.string[vr::MISSION as usize].clone();
+        if !valid_name(&name) {
+            return Err(FmuError::Error(format!(
+                "parameter `mission`: `{name}` is not a mission name (file missions/<name>.toml)"
+            )));
+        }
+        let Some(res) = &self.resources else {
+            return Err(FmuError::Error(
+                "no resources folder given: cannot load missions/<name>.toml".into(),
+            ));
+        };
+        let path = res.join("missions").join(format!("{name}.toml"));
+        let m = mission::load(&path).map_err(|e| FmuError::Error(format!("mission: {e}")))?;
+        Ok(Fcs::new(&m, Self::params(v)?))
+    }
+
     fn params(v: &Values) -> Result<FcsParams, FmuError> {
         let r = |i: u32| v.real[i as usize];
         let mode = match v.int[vr::MODE as usize] {
@@ -228,6 +247,13 @@ impl CoSimModel for FlightControl {
         })
     }
 
+    fn prepare_restore(&mut self, v: &Values) -> Result<(), String> {
+        // The FCS (mission, trajectory, parameters) is built from the parameters; the
+        // snapshot carries its run-time state.
+        self.fcs = Some(self.build(v).map_err(|e| e.to_string())?);
+        Ok(())
+    }
+
     fn exit_initialization(
         &mut self,
         v: &mut Values,
@@ -235,20 +261,7 @@ impl CoSimModel for FlightControl {
         log: &mut Log,
     ) -> Result<(), FmuError> {
         let name = v.string[vr::MISSION as usize].clone();
-        if !valid_name(&name) {
-            return Err(FmuError::Error(format!(
-                "parameter `mission`: `{name}` is not a mission name (file missions/<name>.toml)"
-            )));
-        }
-        let Some(res) = &self.resources else {
-            return Err(FmuError::Error(
-                "no resources folder given: cannot load missions/<name>.toml".into(),
-            ));
-        };
-        let path = res.join("missions").join(format!("{name}.toml"));
-        let m = mission::load(&path).map_err(|e| FmuError::Error(format!("mission: {e}")))?;
-        let params = Self::params(v)?;
-        let mut f = Fcs::new(&m, params);
+        let mut f = self.build(v)?;
         for i in &f.traj.infeasible {
             log.warning(format!(
                 "mission {name}: segment {} breaks the longitudinal acceleration limit",

@@ -31,6 +31,54 @@ impl Snapshot for LandingGear {
 }
 
 impl LandingGear {
+    /// The gear set of the parameters in `v`: the data folder's `gear.toml`, the runway
+    /// condition and the anti-skid model (no initial state). `log` gets the warning when
+    /// the built-in data stand in for a missing resources folder.
+    fn build(&self, v: &Values, log: Option<&mut Log>) -> Result<GearSet, FmuError> {
+        let name = v.string[vr::AIRCRAFT as usize].clone();
+        if name.is_empty() || name.contains(['/', '\\']) || name.contains("..") {
+            return Err(FmuError::Error(format!(
+                "parameter `aircraft`: invalid data folder name \"{name}\""
+            )));
+        }
+        let data = match &self.resources {
+            Some(res) => {
+                let path = res.join("aircraft").join(&name).join("gear.toml");
+                GearData::from_file(&path).map_err(|e| FmuError::Error(e.to_string()))?
+            }
+            None if name == "a320" => {
+                if let Some(log) = log {
+                    log.warning("no resources folder given: using the built-in A320 gear data");
+                }
+                GearData::a320()
+            }
+            None => {
+                return Err(FmuError::Error(format!(
+                    "no resources folder: cannot load aircraft \"{name}\""
+                )));
+            }
+        };
+        let mut gear = GearSet::new(data);
+        let depth = v.real[vr::WATER_DEPTH as usize];
+        let rcam = v.int[vr::RUNWAY_RCAM as usize];
+        gear.runway = if (0..=6).contains(&rcam) {
+            RunwayCondition::from_rcam(rcam as u8)
+        } else {
+            let code = v.int[vr::RUNWAY_CONDITION as usize];
+            let s = Surface::from_code(code).ok_or_else(|| {
+                FmuError::Error(format!(
+                    "parameter `runway.condition`: unknown value {code}"
+                ))
+            })?;
+            RunwayCondition::new(s, depth)
+        };
+        let a = v.int[vr::ANTISKID as usize];
+        gear.anti_skid = AntiSkid::from_code(a).ok_or_else(|| {
+            FmuError::Error(format!("parameter `antiskid.type`: unknown value {a}"))
+        })?;
+        Ok(gear)
+    }
+
     fn inputs(v: &Values) -> GearInputs {
         let r = |i: u32| v.real[i as usize];
         GearInputs {
@@ -109,51 +157,20 @@ impl CoSimModel for LandingGear {
         })
     }
 
+    fn prepare_restore(&mut self, v: &Values) -> Result<(), String> {
+        // Data, runway condition and anti-skid come from the parameters; the snapshot
+        // carries the legs' states.
+        self.gear = self.build(v, None).map_err(|e| e.to_string())?;
+        Ok(())
+    }
+
     fn exit_initialization(
         &mut self,
         v: &mut Values,
         _start_time: f64,
         log: &mut Log,
     ) -> Result<(), FmuError> {
-        let name = v.string[vr::AIRCRAFT as usize].clone();
-        if name.is_empty() || name.contains(['/', '\\']) || name.contains("..") {
-            return Err(FmuError::Error(format!(
-                "parameter `aircraft`: invalid data folder name \"{name}\""
-            )));
-        }
-        let data = match &self.resources {
-            Some(res) => {
-                let path = res.join("aircraft").join(&name).join("gear.toml");
-                GearData::from_file(&path).map_err(|e| FmuError::Error(e.to_string()))?
-            }
-            None if name == "a320" => {
-                log.warning("no resources folder given: using the built-in A320 gear data");
-                GearData::a320()
-            }
-            None => {
-                return Err(FmuError::Error(format!(
-                    "no resources folder: cannot load aircraft \"{name}\""
-                )));
-            }
-        };
-        let mut gear = GearSet::new(data);
-        let depth = v.real[vr::WATER_DEPTH as usize];
-        let rcam = v.int[vr::RUNWAY_RCAM as usize];
-        gear.runway = if (0..=6).contains(&rcam) {
-            RunwayCondition::from_rcam(rcam as u8)
-        } else {
-            let code = v.int[vr::RUNWAY_CONDITION as usize];
-            let s = Surface::from_code(code).ok_or_else(|| {
-                FmuError::Error(format!(
-                    "parameter `runway.condition`: unknown value {code}"
-                ))
-            })?;
-            RunwayCondition::new(s, depth)
-        };
-        let a = v.int[vr::ANTISKID as usize];
-        gear.anti_skid = AntiSkid::from_code(a).ok_or_else(|| {
-            FmuError::Error(format!("parameter `antiskid.type`: unknown value {a}"))
-        })?;
+        let mut gear = self.build(v, Some(log))?;
         let inputs = Self::inputs(v);
         // Settle the struts and tyres at the initial pose, with the airframe held still, so that
         // the initial outputs are the supporting force and the (debounced) WOW of an aircraft
