@@ -15,6 +15,9 @@ FMU_DIR = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "f
 
 ALL_FMUS = sorted(p.stem for p in FMU_DIR.glob("*.fmu"))
 
+# Callback structures handed to fmpy's logger proxy (see `Logged.__init__`).
+_KEEP_ALIVE = []
+
 
 class Logged:
     """FMU2Slave with a logger that records every message (formatted by fmpy's native proxy)."""
@@ -30,6 +33,10 @@ class Logged:
         self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         addLoggerProxy(byref(self.callbacks))
+        # fmpy's logger proxy keeps one process-wide pointer to the last callbacks
+        # registered; an FMU logging through fmpy's defaults after this instance is gone
+        # would call freed memory. Keep every registered set alive for the process.
+        _KEEP_ALIVE.append(self.callbacks)
         self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzip,
                              modelIdentifier=self.md.coSimulation.modelIdentifier,
                              instanceName=instance_name)

@@ -4,7 +4,7 @@
 
 use crate::model::{CoSimModel, FmuError, InstantiateContext, Log, LogLevel, StepOk, Values};
 use crate::types::*;
-use crate::variables::{Store, StoreSizes, VarSpec, check_table};
+use crate::variables::{Causality, Store, StoreSizes, VarSpec, check_table};
 use snapshot::Snapshot;
 use std::ffi::{CString, c_void};
 
@@ -433,9 +433,60 @@ impl<M: CoSimModel> Instance<M> {
     }
 
     fn refresh(&mut self) {
-        if self.core.dirty && self.core.state != FsmState::Instantiated {
-            self.model.update_outputs(&mut self.values);
-            self.core.dirty = false;
+        if !self.core.dirty {
+            return;
+        }
+        match self.core.state {
+            FsmState::Instantiated => {}
+            FsmState::InitializationMode => {
+                self.initial_unknowns();
+                self.core.dirty = false;
+            }
+            _ => {
+                self.model.update_outputs(&mut self.values);
+                self.core.dirty = false;
+            }
+        }
+    }
+
+    /// Initialization Mode: the initial unknowns (outputs, calculated parameters and
+    /// locals) as `fmi2ExitInitializationMode` will compute them from the values set so
+    /// far. FMI 2.0 lets an importer read them before leaving the mode (libcosim does,
+    /// to iterate the initial values between FMUs). The model's initialisation runs on a
+    /// copy, so the real one at `fmi2ExitInitializationMode` starts from the same
+    /// model; when it cannot run yet (an input or parameter still missing), the values
+    /// keep their start values and a warning says why.
+    fn initial_unknowns(&mut self) {
+        let mut model = self.model.clone();
+        let mut values = self.values.clone();
+        let mut log = Log::default();
+        match model.exit_initialization(&mut values, self.core.start_time, &mut log) {
+            Ok(()) => {
+                for (store, rows) in self.rows.iter().enumerate() {
+                    for (vr, &row) in rows.iter().enumerate() {
+                        let c = M::VARIABLES[row as usize].causality;
+                        if !matches!(
+                            c,
+                            Causality::Output | Causality::CalculatedParameter | Causality::Local
+                        ) {
+                            continue;
+                        }
+                        match store {
+                            0 => self.values.real[vr] = values.real[vr],
+                            1 => self.values.int[vr] = values.int[vr],
+                            2 => self.values.boolean[vr] = values.boolean[vr],
+                            _ => self.values.string[vr].clone_from(&values.string[vr]),
+                        }
+                    }
+                }
+            }
+            Err(e) => self.log(
+                FMI2_WARNING,
+                "logStatusWarning",
+                &format!(
+                    "initial outputs not available in Initialization Mode yet (start values returned): {e}"
+                ),
+            ),
         }
     }
 
