@@ -80,6 +80,17 @@ class Logged:
                 shutil.rmtree(self.unzip, ignore_errors=True)
 
 
+@pytest.fixture(autouse=True)
+def _keep_working_directory():
+    """Every test starts and ends in this folder: fmpy changes the working directory while
+    it loads a library, and a test that removes an unpacked FMU must not leave the process
+    in a deleted directory."""
+    here = pathlib.Path(__file__).resolve().parent
+    os.chdir(here)
+    yield
+    os.chdir(here)
+
+
 @pytest.fixture
 def logged():
     made = []

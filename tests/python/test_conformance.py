@@ -377,10 +377,13 @@ def test_eight_threads(name, logged):
     expected = run_outputs(ref, 200, h)
     results = [None] * 8
     errors = []
+    # fmpy's FMU2Slave constructor changes the process's working directory while it
+    # loads the library: construct in this thread, run in the eight.
+    slaves = [Logged(name, instance_name=f"t{i}", unzip=ref.unzip) for i in range(8)]
 
     def work(i):
         try:
-            x = Logged(name, instance_name=f"t{i}", unzip=ref.unzip)
+            x = slaves[i]
             x.instantiate().init()
             results[i] = run_outputs(x, 200, h)
             x.fmu.terminate()
