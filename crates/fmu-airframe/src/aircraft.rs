@@ -382,12 +382,22 @@ impl Src {
                     continue;
                 }
                 let word = tok.trim_start_matches(['+', '-']);
-                if word == "nan" || word == "inf" {
+                let huge = tok
+                    .replace('_', "")
+                    .parse::<f64>()
+                    .is_ok_and(|x| x.abs() > MAX_MAGNITUDE);
+                if word == "nan" || word == "inf" || huge {
                     return Err(LoadError {
                         file: self.file.clone(),
                         line: n + 1,
                         field: key.clone(),
-                        message: format!("`{tok}` is not a finite number"),
+                        message: if huge {
+                            format!(
+                                "`{tok}` is beyond any physical value here (|x| > {MAX_MAGNITUDE:e} in SI units)"
+                            )
+                        } else {
+                            format!("`{tok}` is not a finite number")
+                        },
                     });
                 }
                 tok.clear();
@@ -402,6 +412,11 @@ impl Src {
         Ok(())
     }
 }
+
+/// Largest magnitude any number in an aircraft file may have (SI units): above every mass
+/// (kg), inertia (kg·m²), force (N) or Reynolds-number breakpoint an aircraft needs, far below
+/// the ±1e300 that would overflow the equations of motion.
+const MAX_MAGNITUDE: f64 = 1e12;
 
 /// `line` without a trailing `#` comment (a `#` inside a string is kept).
 fn strip_comment(line: &str) -> &str {

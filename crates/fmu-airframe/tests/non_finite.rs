@@ -1,6 +1,7 @@
 //! Bad-value sweep of the shipped aircraft data folders (docs/robustness.md §3): every
 //! number written as a value in every shipped aircraft file is replaced in turn by the TOML
-//! literals `nan`, `inf` and `-inf`; each must be refused with the line of the value.
+//! literals `nan`, `inf` and `-inf` and by ±1e300; each must be refused with the line of the
+//! value.
 
 use std::path::Path;
 
@@ -29,7 +30,7 @@ fn every_non_finite_number_in_the_aircraft_files_is_refused_at_its_line() {
                 continue;
             };
             for (line, range) in numeric_fields(&text) {
-                for bad in ["nan", "inf", "-inf"] {
+                for bad in ["nan", "inf", "-inf", "1.0e300", "-1.0e300"] {
                     cases += 1;
                     let t = format!("{}{bad}{}", &text[..range.start], &text[range.end..]);
                     std::fs::write(dir.join(file), t).unwrap();
