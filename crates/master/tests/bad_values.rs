@@ -5,6 +5,7 @@
 
 use master::{Error, Scenario};
 use std::path::Path;
+use value_sweep::numeric_fields;
 
 #[test]
 fn every_number_replaced_by_nan_or_inf_is_refused_with_its_line() {
@@ -59,90 +60,4 @@ fn every_number_replaced_by_nan_or_inf_is_refused_with_its_line() {
         failures.len(),
         failures.join("\n")
     );
-}
-
-/// Byte ranges and 1-based lines of every number written as a value in `text`
-/// (`key = 1.5` and the elements of one-line arrays `key = [1.0, 2.0]`).
-fn numeric_fields(text: &str) -> Vec<(usize, std::ops::Range<usize>)> {
-    let mut out = Vec::new();
-    let mut offset = 0;
-    for (i, line) in text.split_inclusive('\n').enumerate() {
-        let body = line.split('#').next().unwrap_or("");
-        if let Some(eq) = body.find('=') {
-            let mut start = None;
-            let mut quote = None;
-            for (j, ch) in body.char_indices().skip(eq + 1) {
-                // Skip the contents of strings.
-                if let Some(q) = quote {
-                    if ch == q {
-                        quote = None;
-                    }
-                    continue;
-                }
-                if ch == '"' || ch == '\'' {
-                    quote = Some(ch);
-                    start = None;
-                    continue;
-                }
-                let part_of_number =
-                    ch.is_ascii_alphanumeric() || matches!(ch, '.' | '-' | '+' | '_');
-                match (start, part_of_number) {
-                    (None, true) => start = Some(j),
-                    (Some(s), false) => {
-                        push_number(&mut out, i + 1, offset, body, s, j);
-                        start = None;
-                    }
-                    _ => {}
-                }
-            }
-            if let Some(s) = start {
-                push_number(&mut out, i + 1, offset, body, s, body.len());
-            }
-        }
-        offset += line.len();
-    }
-    out
-}
-
-fn push_number(
-    out: &mut Vec<(usize, std::ops::Range<usize>)>,
-    line: usize,
-    offset: usize,
-    body: &str,
-    s: usize,
-    e: usize,
-) {
-    let tok = body[s..e].replace('_', "");
-    // Numbers only, not booleans, words or strings.
-    if tok.parse::<f64>().is_ok()
-        && tok
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_digit() || c == '-' || c == '+' || c == '.')
-    {
-        out.push((line, offset + s..offset + e));
-    }
-}
-
-#[test]
-fn non_finite_literals_are_found_in_arrays_and_inline_tables_but_not_in_strings_or_keys() {
-    let file = Path::new("/nonexistent/s.toml");
-    let base = "name = \"nan inf\"\ndescription = 'inf'\nstop_time = 1.0\n\
-                [step]\nsize = 0.01\n[[fmu]]\nname = \"a\"\npath = \"a.fmu\"\n";
-    // Accepted: `nan`/`inf` only inside strings.
-    Scenario::parse(base, file).unwrap();
-    for (extra, line, key) in [
-        ("[fmu.parameters]\n\"x\" = nan\n", 10, "\"x\""),
-        ("[fmu.parameters]\ny = { a = 1.0, b = -inf }\n", 10, "b"),
-        ("[fmu.parameters]\nz = [\n  1.0,\n  +inf,\n]\n", 12, "z"),
-    ] {
-        let t = format!("{base}{extra}");
-        match Scenario::parse(&t, file) {
-            Err(Error::Scenario { location, message }) => {
-                assert_eq!(location.line, Some(line), "{extra}: {message}");
-                assert_eq!(location.field, key, "{extra}: {message}");
-            }
-            other => panic!("{extra}: expected a scenario error, got {other:?}"),
-        }
-    }
 }
