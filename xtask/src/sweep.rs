@@ -1048,7 +1048,7 @@ mod tests {
         assert_eq!(lines[2], "1,2,completed,0,0,0,,true,");
     }
 
-    /// The oscillator FMUs, if packaged (`cargo xtask package`); the test is skipped otherwise.
+    /// The oscillator FMUs, if packaged (`cargo xtask package`); the tests fail otherwise.
     fn oscillator() -> Option<Scenario> {
         let sc = Scenario::load(crate::run::scenario_path("oscillator")).ok()?;
         sc.fmus
@@ -1060,8 +1060,9 @@ mod tests {
     #[test]
     fn same_table_with_one_or_two_threads_and_failed_rows_reported() {
         let Some(sc) = oscillator() else {
-            eprintln!("skipped: oscillator FMUs not packaged");
-            return;
+            panic!(
+                "oscillator FMUs not packaged: run `cargo xtask package` first (`cargo xtask test` does)"
+            );
         };
         let doe =
             parse_doe("mass.m,spring.kc,stop_time\n1,1,2\n2,0.5,\n-1,1,\n1,x,\n0.5,2,1\n").unwrap();
@@ -1133,8 +1134,9 @@ mod tests {
     fn branched_rows_equal_the_same_rows_without_the_shared_prefix() {
         let dir = std::env::temp_dir().join(format!("xtask-branch-test-{}", std::process::id()));
         let Some(sc) = ball(&dir) else {
-            eprintln!("skipped: BouncingBall.fmu not packaged");
-            return;
+            panic!(
+                "BouncingBall.fmu not packaged: run `cargo xtask package` first (`cargo xtask test` does)"
+            );
         };
         // Rows: unchanged, two restitutions, a shorter stop time, a bad cell.
         let doe = parse_doe("ball.e,stop_time\n,\n0.5,\n0.9,\n,1.0\n0.9,0.2\nx,\n").unwrap();
@@ -1205,8 +1207,9 @@ mod tests {
     fn branched_columns_must_be_free_inputs_or_tunable_parameters() {
         let dir = std::env::temp_dir().join(format!("xtask-branch-cols-{}", std::process::id()));
         let Some(ball) = ball(&dir) else {
-            eprintln!("skipped: BouncingBall.fmu not packaged");
-            return;
+            panic!(
+                "BouncingBall.fmu not packaged: run `cargo xtask package` first (`cargo xtask test` does)"
+            );
         };
         let e = sweep_branched(
             &ball,
@@ -1261,8 +1264,9 @@ mod tests {
     #[test]
     fn autoland_from_a_branch_at_150_s_reproduces_the_full_run() {
         let Some(sc) = autoland() else {
-            eprintln!("skipped: aircraft FMUs not packaged");
-            return;
+            panic!(
+                "aircraft FMUs not packaged: run `cargo xtask package` first (`cargo xtask test` does)"
+            );
         };
         let dir =
             std::env::temp_dir().join(format!("xtask-autoland-branch-{}", std::process::id()));

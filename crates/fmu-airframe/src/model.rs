@@ -539,6 +539,15 @@ mod ground_frame_tests {
         .frame()
     }
 
+    fn a320() -> Airframe {
+        let ac = crate::aircraft::Aircraft::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../data/aircraft/a320"
+        )))
+        .expect("a320 data");
+        Airframe::new(ac, EarthModel::default())
+    }
+
     fn at(lat_deg: f64, lon_deg: f64) -> Vec3 {
         wgs84::geodetic_to_ecef(Geodetic::new(
             lat_deg.to_radians(),
@@ -549,12 +558,7 @@ mod ground_frame_tests {
 
     #[test]
     fn the_nearer_threshold_is_the_ground() {
-        let ac = crate::aircraft::Aircraft::load(std::path::Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../data/aircraft/a320"
-        )))
-        .expect("a320 data");
-        let mut af = Airframe::new(ac, EarthModel::default());
+        let mut af = a320();
         let dest = runway(50.0, 8.6);
         let dep = runway(52.4, 23.0);
         // Without a departure runway, the destination everywhere.
@@ -572,12 +576,7 @@ mod ground_frame_tests {
     /// lies 11.9 km above the ellipsoid. Heights refer to the curved surface.
     #[test]
     fn ground_heights_follow_the_curved_earth_far_from_the_runway() {
-        let ac = crate::aircraft::Aircraft::load(std::path::Path::new(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../data/aircraft/a320"
-        )))
-        .expect("a320 data");
-        let mut af = Airframe::new(ac, EarthModel::default());
+        let mut af = a320();
         let dest = runway(50.0, 8.6);
         af.runway = Some(dest);
         // 3.5 deg of longitude east at 50 N: about 250 km; then 5.4 deg: about 390 km.
