@@ -203,6 +203,28 @@ fn run_target(target: &'static str, seconds: u64) -> Result<Outcome, String> {
 }
 
 /// `cargo xtask fuzz [seconds-per-target] [target...]`.
+/// Make sure `cargo fuzz` is there for the nightly toolchain (installed from crates.io
+/// with `cargo install cargo-fuzz --locked` when missing).
+fn ensure_cargo_fuzz() -> Result<(), String> {
+    let have = Command::new("cargo")
+        .args(["+nightly", "fuzz", "--version"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if have {
+        return Ok(());
+    }
+    println!("cargo-fuzz missing: installing it (cargo install cargo-fuzz --locked)");
+    let ok = Command::new("cargo")
+        .args(["install", "cargo-fuzz", "--locked"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if ok {
+        Ok(())
+    } else {
+        Err("cargo-fuzz is not installed and `cargo install cargo-fuzz --locked` failed".into())
+    }
+}
+
 pub fn run(args: &[String]) -> Result<(), String> {
     let mut seconds = 60u64;
     let mut chosen: Vec<&'static str> = Vec::new();
@@ -221,6 +243,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if chosen.is_empty() {
         chosen = TARGETS.to_vec();
     }
+    ensure_cargo_fuzz()?;
     let mut results = Vec::new();
     for t in chosen {
         let o = run_target(t, seconds)?;
