@@ -24,3 +24,24 @@ pub fn packaged(name: &str) -> Option<PathBuf> {
     let p = fmu_dir().join(format!("{name}.fmu"));
     p.exists().then_some(p)
 }
+
+/// The NASA NESC check-case data (NASA/TM-2015-218675, the team's `shared/nesc`): `$NESC_DATA`,
+/// else `shared/nesc` beside the workspace or inside it, else this workplace's
+/// `/work/shared/nesc`. When none exists the first candidate is returned, so a test reading
+/// it fails naming that path.
+pub fn nesc_dir() -> PathBuf {
+    if let Some(d) = std::env::var_os("NESC_DATA").filter(|d| !d.is_empty()) {
+        return PathBuf::from(d);
+    }
+    let root = workspace_root();
+    let candidates = [
+        root.join("../shared/nesc"),
+        root.join("shared/nesc"),
+        PathBuf::from("/work/shared/nesc"),
+    ];
+    candidates
+        .iter()
+        .find(|c| c.is_dir())
+        .unwrap_or(&candidates[0])
+        .clone()
+}

@@ -146,7 +146,7 @@ fn run_case(num: &str, folder: &str, exclude: &[(&str, &str)]) {
         "nesc-{num}: target/fmu/Airframe.fmu is missing; run `cargo xtask package Airframe` \
          (`cargo xtask test` packages every FMU before the cargo tests)"
     );
-    let dir = root().join("../shared/nesc").join(folder);
+    let dir = tests::nesc_dir().join(folder);
     let mut names: Vec<_> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())

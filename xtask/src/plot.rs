@@ -921,22 +921,10 @@ const NESC_MAP: &[(&str, &str, f64, f64, &str)] = &[
     ("air.t_static", "ambientTemperature_dgR", 1.0, 1.8, "°R"),
 ];
 
-/// The NASA data folder: `$NESC_DATA`, else `shared/nesc` beside the workspace.
+/// The NASA data folder (`tests::nesc_dir`: `$NESC_DATA`, else `shared/nesc` beside the
+/// workspace).
 fn nesc_dir() -> PathBuf {
-    if let Some(d) = std::env::var_os("NESC_DATA") {
-        return PathBuf::from(d);
-    }
-    let root = crate::package::root();
-    for c in [
-        root.join("../shared/nesc"),
-        root.join("shared/nesc"),
-        PathBuf::from("/work/shared/nesc"),
-    ] {
-        if c.is_dir() {
-            return c;
-        }
-    }
-    root.join("../shared/nesc")
+    tests::nesc_dir()
 }
 
 /// NESC check case: every mapped variable, ours (in imperial display units) over the NASA tools'.

@@ -145,6 +145,10 @@ snapshot::impl_snapshot!(Lane2Modifier {
     count
 });
 
+/// Largest delay-line sample index (2⁵², exact in f64): beyond it time no longer advances the
+/// line (at 1 ms samples that is 142,000 years).
+const MAX_INDEX: f64 = 4_503_599_627_370_496.0;
+
 impl Lane2Modifier {
     /// A modifier whose delay line holds `max_delay` seconds.
     pub fn new(max_delay: f64) -> Self {
@@ -162,7 +166,7 @@ impl Lane2Modifier {
         self.active = false;
         self.runaway_x0 = 0.0;
         self.buf.iter_mut().for_each(|v| *v = x0);
-        self.count = (t0 / DELAY_SAMPLE).floor().max(0.0) as u64 + 1;
+        self.count = (t0 / DELAY_SAMPLE).floor().clamp(0.0, MAX_INDEX) as u64 + 1;
     }
 
     /// Whether the deviation has started.
@@ -173,7 +177,18 @@ impl Lane2Modifier {
     #[inline]
     fn record(&mut self, t: f64, x: f64) {
         let n = self.buf.len() as u64;
-        while (self.count as f64) * DELAY_SAMPLE <= t + 1e-12 {
+        // A jump far beyond the line (a huge step, or a start time of millennia): skip to the
+        // last n samples, which the loop below then writes; bounded work, no overflow.
+        let ahead = (t + 1e-12) / DELAY_SAMPLE - self.count as f64;
+        if ahead > (n + 2) as f64 {
+            let k = ((t + 1e-12) / DELAY_SAMPLE - n as f64)
+                .floor()
+                .min(MAX_INDEX);
+            if k > self.count as f64 {
+                self.count = k as u64;
+            }
+        }
+        while (self.count as f64) * DELAY_SAMPLE <= t + 1e-12 && self.count < MAX_INDEX as u64 {
             self.buf[(self.count % n) as usize] = x;
             self.count += 1;
         }
@@ -239,6 +254,37 @@ impl Lane2Modifier {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Regression (fuzz target `fmi_actuators`, 2026-12-16): a start time of 1e300 overflowed
+    /// the sample counter, and a huge step would have looped over every 1 ms sample.
+    #[test]
+    fn huge_times_and_steps_stay_bounded() {
+        let p = ForceFightParams {
+            case: ForceFightCase::TimeDelay,
+            start_time: 0.0,
+            ..Default::default()
+        };
+        for t0 in [1e300, 1e15, 0.0] {
+            let mut m = Lane2Modifier::new(0.2);
+            m.trim(t0, 0.01);
+            for t in [t0, t0 + 1e6, t0 * 2.0 + 1e9, f64::MAX] {
+                let c = m.command(&p, t, 0.02, 0.0, -0.1, 0.1);
+                assert!(c.x_cmd.is_finite(), "t0 {t0}, t {t}: {}", c.x_cmd);
+            }
+        }
+        // Normal use is unchanged: the delayed command after 0.2 s of a step at 1 s.
+        let mut m = Lane2Modifier::new(0.2);
+        m.trim(0.0, 0.0);
+        let mut t = 0.0;
+        let mut out = 0.0;
+        while t < 1.3 {
+            t += 0.001;
+            out = m
+                .command(&p, t, if t >= 1.0 { 1.0 } else { 0.0 }, 0.0, -1.0, 1.0)
+                .x_cmd;
+        }
+        assert!((out - 1.0).abs() < 1e-12, "{out}");
+    }
 
     #[test]
     fn integer_selects_the_case() {

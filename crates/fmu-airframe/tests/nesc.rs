@@ -35,7 +35,7 @@ const COLUMNS: &[(&str, &str, f64)] = &[
 ];
 
 fn nesc_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/nesc")
+    tests::nesc_dir()
 }
 
 /// time (in 0.1 s ticks) → column → value, for one tool file.
