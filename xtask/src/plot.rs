@@ -924,7 +924,7 @@ const NESC_MAP: &[(&str, &str, f64, f64, &str)] = &[
 /// The NASA data folder (`tests::nesc_dir`: `$NESC_DATA`, else `shared/nesc` beside the
 /// workspace).
 fn nesc_dir() -> PathBuf {
-    tests::nesc_dir()
+    ::tests::nesc_dir()
 }
 
 /// NESC check case: every mapped variable, ours (in imperial display units) over the NASA tools'.
