@@ -137,6 +137,29 @@ fn run_target(target: &'static str, seconds: u64) -> Result<Outcome, String> {
             std::fs::write(corpus.join(name), bytes).map_err(|e| e.to_string())?;
         }
     }
+    // Inputs that once crashed (committed under fuzz/regressions/<target>/) run first, once
+    // each: a regression fails the command before any new fuzzing.
+    let reg = fuzz.join("regressions").join(target);
+    if let Ok(rd) = std::fs::read_dir(&reg) {
+        let mut files: Vec<_> = rd.filter_map(|e| e.ok().map(|e| e.path())).collect();
+        files.sort();
+        if !files.is_empty() {
+            println!("fuzz: {target}: {} regression input(s)", files.len());
+            let ok = Command::new("cargo")
+                .current_dir(root())
+                .env_remove("CARGO_TARGET_DIR")
+                .args(["+nightly", "fuzz", "run", target])
+                .args(&files)
+                .status()
+                .is_ok_and(|s| s.success());
+            if !ok {
+                return Err(format!(
+                    "fuzz: {target}: a regression input in {} crashes again",
+                    reg.display()
+                ));
+            }
+        }
+    }
     println!("fuzz: {target} for {seconds} s");
     let out = Command::new("cargo")
         .current_dir(root())
