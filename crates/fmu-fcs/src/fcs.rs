@@ -239,7 +239,7 @@ impl Default for FcsParams {
 /// OpenAP A320 envelope) less a 10 kt margin (m/s).
 const V_MAX_CAS: f64 = 340.0 * KT;
 /// Calibrated airspeed limit below FL100, 250 kt (physics.md §10.3; 14 CFR 91.117 and the
-/// ICAO airspace classes C–G) (m/s).
+/// ICAO Annex 11 airspace classes D–G) (m/s).
 const V_FL100_CAS: f64 = 250.0 * KT;
 /// FL100 as a pressure altitude (m), and the band above it over which the limit blends
 /// from 250 kt to [`V_MAX_CAS`] so that the aircraft slows down before it reaches FL100.
