@@ -1048,22 +1048,22 @@ mod tests {
         assert_eq!(lines[2], "1,2,completed,0,0,0,,true,");
     }
 
-    /// The oscillator FMUs, if packaged (`cargo xtask package`); the tests fail otherwise.
-    fn oscillator() -> Option<Scenario> {
-        let sc = Scenario::load(crate::run::scenario_path("oscillator")).ok()?;
-        sc.fmus
-            .iter()
-            .all(|f| f.resolved_path().is_ok())
-            .then_some(sc)
+    /// `scenarios/<name>.toml`, whose FMUs must be packaged (`cargo xtask test` packages
+    /// them first); panics otherwise.
+    fn packaged_scenario(name: &str) -> Scenario {
+        let sc = Scenario::load(crate::run::scenario_path(name))
+            .unwrap_or_else(|e| panic!("scenario {name}: {e}"));
+        for f in &sc.fmus {
+            if let Err(e) = f.resolved_path() {
+                panic!("{name}: {e}: run `cargo xtask package` first (`cargo xtask test` does)");
+            }
+        }
+        sc
     }
 
     #[test]
     fn same_table_with_one_or_two_threads_and_failed_rows_reported() {
-        let Some(sc) = oscillator() else {
-            panic!(
-                "oscillator FMUs not packaged: run `cargo xtask package` first (`cargo xtask test` does)"
-            );
-        };
+        let sc = packaged_scenario("oscillator");
         let doe =
             parse_doe("mass.m,spring.kc,stop_time\n1,1,2\n2,0.5,\n-1,1,\n1,x,\n0.5,2,1\n").unwrap();
         let dir = std::env::temp_dir().join(format!("xtask-sweep-test-{}", std::process::id()));
@@ -1110,13 +1110,15 @@ mod tests {
             .collect()
     }
 
-    /// The bouncing ball (tunable restitution `e`) with a gated stop, if packaged.
-    fn ball(dir: &Path) -> Option<Scenario> {
+    /// The bouncing ball (tunable restitution `e`) with a gated stop; panics when
+    /// BouncingBall.fmu is not packaged.
+    fn ball(dir: &Path) -> Scenario {
         let fmu = target_dir().join("fmu/BouncingBall.fmu");
-        if !fmu.is_file() {
-            return None;
-        }
-        std::fs::create_dir_all(dir).ok()?;
+        assert!(
+            fmu.is_file(),
+            "BouncingBall.fmu not packaged: run `cargo xtask package` first (`cargo xtask test` does)"
+        );
+        std::fs::create_dir_all(dir).unwrap();
         let file = dir.join("ball.toml");
         let text = format!(
             "name = \"ball\"\nstop_time = 4.0\n[step]\npolicy = \"variable\"\nsize = 0.05\n\
@@ -1126,18 +1128,14 @@ mod tests {
              [[fmu]]\nname = \"ball\"\npath = {:?}\n[fmu.parameters]\nh0 = 1.0\ne = 0.7\n",
             fmu.display().to_string()
         );
-        std::fs::write(&file, text).ok()?;
-        Scenario::load(&file).ok()
+        std::fs::write(&file, text).unwrap();
+        Scenario::load(&file).unwrap()
     }
 
     #[test]
     fn branched_rows_equal_the_same_rows_without_the_shared_prefix() {
         let dir = std::env::temp_dir().join(format!("xtask-branch-test-{}", std::process::id()));
-        let Some(sc) = ball(&dir) else {
-            panic!(
-                "BouncingBall.fmu not packaged: run `cargo xtask package` first (`cargo xtask test` does)"
-            );
-        };
+        let sc = ball(&dir);
         // Rows: unchanged, two restitutions, a shorter stop time, a bad cell.
         let doe = parse_doe("ball.e,stop_time\n,\n0.5,\n0.9,\n,1.0\n0.9,0.2\nx,\n").unwrap();
         for restore in [Restore::Initialized, Restore::Instantiated] {
@@ -1206,11 +1204,7 @@ mod tests {
     #[test]
     fn branched_columns_must_be_free_inputs_or_tunable_parameters() {
         let dir = std::env::temp_dir().join(format!("xtask-branch-cols-{}", std::process::id()));
-        let Some(ball) = ball(&dir) else {
-            panic!(
-                "BouncingBall.fmu not packaged: run `cargo xtask package` first (`cargo xtask test` does)"
-            );
-        };
+        let ball = ball(&dir);
         let e = sweep_branched(
             &ball,
             &parse_doe("ball.h0\n2\n").unwrap(),
@@ -1224,18 +1218,17 @@ mod tests {
             e.contains("ball.h0") && e.contains("\"fixed\"") && e.contains("tunable"),
             "{e}"
         );
-        if let Some(osc) = oscillator() {
-            let e = sweep_branched(
-                &osc,
-                &parse_doe("mass.F\n1\n").unwrap(),
-                1,
-                &dir,
-                1.0,
-                Restore::Initialized,
-            )
-            .unwrap_err();
-            assert!(e.contains("mass.F") && e.contains("spring.F"), "{e}");
-        }
+        let osc = packaged_scenario("oscillator");
+        let e = sweep_branched(
+            &osc,
+            &parse_doe("mass.F\n1\n").unwrap(),
+            1,
+            &dir,
+            1.0,
+            Restore::Initialized,
+        )
+        .unwrap_err();
+        assert!(e.contains("mass.F") && e.contains("spring.F"), "{e}");
         // A branch after the end of the base run.
         let e = sweep_branched(
             &ball,
@@ -1250,24 +1243,11 @@ mod tests {
         let _ = std::fs::remove_dir_all(&dir);
     }
 
-    /// The four aircraft FMUs, if packaged.
-    fn autoland() -> Option<Scenario> {
-        let sc = Scenario::load(crate::run::scenario_path("autoland")).ok()?;
-        sc.fmus
-            .iter()
-            .all(|f| f.resolved_path().is_ok())
-            .then_some(sc)
-    }
-
     /// Issue 7: the autoland continued from a branch on the glide path with no overrides is the
     /// full run, bit for bit (every recorded time and value, the status, the metrics).
     #[test]
     fn autoland_from_a_branch_at_150_s_reproduces_the_full_run() {
-        let Some(sc) = autoland() else {
-            panic!(
-                "aircraft FMUs not packaged: run `cargo xtask package` first (`cargo xtask test` does)"
-            );
-        };
+        let sc = packaged_scenario("autoland");
         let dir =
             std::env::temp_dir().join(format!("xtask-autoland-branch-{}", std::process::id()));
         let work_root = dir.join("work");
