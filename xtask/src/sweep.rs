@@ -36,11 +36,11 @@
 //! time it was set up with). The prefix goes to `<out>/sweep/<scenario>/prefix/`; a row's CSV
 //! starts with the prefix rows, so its metrics see the whole run.
 //!
-//! `--restore initialized` (the default) initialises each row's instances from the scenario
-//! before setting the saved states (`Simulation::run_from_initialized`); `--restore
-//! instantiated` sets them in the instantiated state (`Simulation::run_from`), which needs FMUs
-//! whose serialized state is complete: FlightControl refuses it, and LandingGear and Actuators
-//! would lose their parameter-built data (docs/validation.md, "Sweeps from a branch point").
+//! `--restore instantiated` (the default) sets the saved states in freshly instantiated
+//! instances (`Simulation::run_from`; every FMU rebuilds its parameter-built models in
+//! `prepare_restore`); `--restore initialized` initialises each row's instances from the
+//! scenario first and sets the states afterwards (`Simulation::run_from_initialized`), about
+//! 1 ms more per row, for FMUs of other makers whose serialized state is incomplete.
 //!
 //! `--compare` (with `--branch-at`) also runs every row without the shared prefix, each row on
 //! its own `Simulation` from t = start to T, the row's values set at T, on to the end
@@ -114,7 +114,7 @@ pub fn sweep_cli(args: &[String]) -> Result<(), String> {
     let mut plot = false;
     let mut branch_at: Option<f64> = None;
     let mut compare = false;
-    let mut restore = Restore::Initialized;
+    let mut restore = Restore::Instantiated;
     let mut i = 2;
     while i < args.len() {
         match args[i].as_str() {

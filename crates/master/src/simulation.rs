@@ -985,10 +985,10 @@ impl Simulation {
     /// exactly as for a run (setup, parameters, `fmi2ExitInitializationMode`, the initial
     /// exchange) and get the saved state afterwards (`fmi2SetFMUstate` is allowed after
     /// initialization too). For FMUs whose serialized state holds the dynamic state only and
-    /// relies on the model built at initialization from the parameters (FlightControl refuses
-    /// the instantiated state; LandingGear and Actuators would fall back to their built-in
-    /// data there); the branch's fingerprint covers the parameters, so the model built here is
-    /// the one that saved the state. Costs one initialization per continuation.
+    /// relies on the model built at initialization from the parameters (ours rebuild it when
+    /// deserializing, other makers' may not); the branch's fingerprint covers the parameters,
+    /// so the model built here is the one that saved the state. Costs one initialization per
+    /// continuation.
     pub fn run_from_initialized(
         &mut self,
         branch: &Branch,
