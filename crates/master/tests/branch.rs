@@ -42,27 +42,7 @@ fn oscillator(file: &str) -> Scenario {
 
 /// The bouncing ball with the variable step and a gated stop condition.
 fn ball(dir: &Path) -> Scenario {
-    let text = r#"
-name = "ball"
-stop_time = 10.0
-[step]
-policy = "variable"
-size = 0.05
-min_size = 0.0005
-refine_when = ["ball.h < 0.02"]
-[stop]
-condition = "ball.h < 0.3 and ball.v < 0"
-after = "ball.bounces >= 1"
-[output]
-variables = ["ball.h", "ball.v", "ball.bounces"]
-[[fmu]]
-name = "ball"
-path = "BouncingBall.fmu"
-[fmu.parameters]
-h0 = 1.0
-e = 0.7
-"#;
-    parse_scenario(text, dir, "ball")
+    parse_scenario(common::BALL_SCENARIO, dir, "ball")
 }
 
 fn pause(sim: &mut Simulation, out: &Path, t: f64) -> (RunReport, Branch) {

@@ -230,26 +230,7 @@ fn failing_fmu_keeps_the_csv_and_reports_the_error() {
 #[test]
 fn variable_step_refines_near_the_stop_condition() {
     let dir = scratch("ball");
-    let text = r#"
-name = "ball"
-stop_time = 10.0
-[step]
-policy = "variable"
-size = 0.05
-min_size = 0.0005
-refine_when = ["ball.h < 0.02"]
-[stop]
-condition = "ball.h < 0.3 and ball.v < 0"
-after = "ball.bounces >= 1"
-[output]
-variables = ["ball.h", "ball.v", "ball.bounces"]
-[[fmu]]
-name = "ball"
-path = "BouncingBall.fmu"
-[fmu.parameters]
-h0 = 1.0
-e = 0.7
-"#;
+    let text = common::BALL_SCENARIO;
     let s = parse_scenario(text, &dir, "ball");
     assert_eq!(s.step.policy, StepPolicy::Variable);
     let mut sim = Simulation::new(&s, dir.join("work")).unwrap();

@@ -113,3 +113,27 @@ pub fn exact(t: f64) -> (f64, f64) {
     let (a, b) = (t.cos(), (3f64.sqrt() * t).cos());
     ((a + b) / 2.0, (a - b) / 2.0)
 }
+
+/// The bouncing ball with the variable step (refined near the floor) and a stop condition
+/// gated by the first bounce.
+#[allow(dead_code)] // not every test binary that includes this module uses it
+pub const BALL_SCENARIO: &str = r#"
+name = "ball"
+stop_time = 10.0
+[step]
+policy = "variable"
+size = 0.05
+min_size = 0.0005
+refine_when = ["ball.h < 0.02"]
+[stop]
+condition = "ball.h < 0.3 and ball.v < 0"
+after = "ball.bounces >= 1"
+[output]
+variables = ["ball.h", "ball.v", "ball.bounces"]
+[[fmu]]
+name = "ball"
+path = "BouncingBall.fmu"
+[fmu.parameters]
+h0 = 1.0
+e = 0.7
+"#;
