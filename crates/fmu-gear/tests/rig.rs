@@ -74,9 +74,27 @@ struct Rig {
     inputs: GearInputs,
 }
 
+thread_local! {
+    /// The gear's internal sub-step for the rigs built on this thread (None: the data file's),
+    /// set by [`with_substep`] for the sub-step study.
+    static SUBSTEP: std::cell::Cell<Option<f64>> = const { std::cell::Cell::new(None) };
+}
+
+/// Run `f` with every rig it builds using the gear sub-step `substep` (s).
+fn with_substep<T>(substep: f64, f: impl FnOnce() -> T) -> T {
+    SUBSTEP.with(|c| c.set(Some(substep)));
+    let out = f();
+    SUBSTEP.with(|c| c.set(None));
+    out
+}
+
 impl Rig {
     fn new(h: f64) -> Self {
-        let gear = GearSet::new(GearData::a320());
+        let mut data = GearData::a320();
+        if let Some(s) = SUBSTEP.with(|c| c.get()) {
+            data.common.substep = s;
+        }
+        let gear = GearSet::new(data);
         // mains just touching, struts extended
         let z_main = gear.data().legs[LEFT].position[2] - CG[2];
         Rig {
@@ -620,6 +638,76 @@ fn step_size_study() {
         assert!((p - p5).abs() / p5 < 0.08, "peak strut load depends on H");
         assert!((d - d5).abs() / d5 < 0.02, "dry stop depends on H");
         assert!((i - i5).abs() / i5 < 0.02, "ice stop depends on H");
+    }
+}
+
+/// The gear's internal sub-step (`common.substep` of gear.toml) against a 0.125 ms reference, at a
+/// 10 ms communication step: the static load, a 3 m/s drop (peak main strut load and stroke), the
+/// dry and icy maximum-braking stops and the parked creep converge; the data file's 2 ms comes
+/// from this study.
+#[test]
+fn substep_study() {
+    let h = 0.01;
+    println!(
+        "sub-step study (H = 10 ms; sub-step in ms): static Fz error %, drop peak main strut kN, max main stroke m, peak nz, dry stop m, ice stop m, parked creep mm/min"
+    );
+    let mut rows = Vec::new();
+    for substep in [0.000125, 0.0005, 0.001, 0.002] {
+        let row = with_substep(substep, || {
+            let s = static_settle(h);
+            let d = drop_test(h, 3.0);
+            let dry = max_braking(h, RunwayCondition::dry(), AntiSkid::FullyModulating);
+            let ice = max_braking(
+                h,
+                RunwayCondition::new(Surface::Ice, 0.0),
+                AntiSkid::FullyModulating,
+            );
+            let (creep, _) = parked_creep(h, IDLE);
+            (s, d, dry, ice, creep)
+        });
+        let (s, d, dry, ice, creep) = &row;
+        println!(
+            "{:>5.3} ms: {:+.4} | {:.2} | {:.4} | {:.3} | {:.2} | {:.2} | {:.1e} | lift-off {}",
+            substep * 1e3,
+            s.fz_error * 100.0,
+            d.peak_strut[LEFT] / 1e3,
+            d.max_stroke[LEFT],
+            d.peak_nz,
+            dry.distance,
+            ice.distance,
+            creep * 1e3,
+            d.main_lift_off
+        );
+        assert!(s.fz_error.abs() < 1e-3);
+        assert!(!d.main_lift_off);
+        assert!(*creep < 1e-3);
+        rows.push((
+            d.peak_strut[LEFT],
+            d.max_stroke[LEFT],
+            dry.distance,
+            ice.distance,
+        ));
+    }
+    let (p0, s0, d0, i0) = rows[0];
+    for &(p, s, d, i) in &rows[1..] {
+        println!(
+            "  vs 0.125 ms: peak {:+.3} %, stroke {:+.3} %, dry {:+.3} m, ice {:+.3} m",
+            (p - p0) / p0 * 100.0,
+            (s - s0) / s0 * 100.0,
+            d - d0,
+            i - i0
+        );
+        // Up to 2 ms (the data file's value): within 0.5 % on the loads, 0.2 m on the stops.
+        assert!(
+            (p - p0).abs() / p0 < 0.005,
+            "peak strut load depends on the sub-step"
+        );
+        assert!(
+            (s - s0).abs() / s0 < 0.005,
+            "max stroke depends on the sub-step"
+        );
+        assert!((d - d0).abs() < 0.2, "dry stop depends on the sub-step");
+        assert!((i - i0).abs() < 0.2, "ice stop depends on the sub-step");
     }
 }
 
