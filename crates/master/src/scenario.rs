@@ -96,8 +96,8 @@ pub struct FmuSpec {
     pub name: String,
     /// The path as written.
     pub path: PathBuf,
-    /// Candidate locations, in the order tried: the scenario's directory, the workspace root,
-    /// and for paths starting with `target/` also `$CARGO_TARGET_DIR/...`.
+    /// Candidate locations, in the order tried: the scenario's directory, for paths starting
+    /// with `target/` `$CARGO_TARGET_DIR/...`, then the workspace root.
     pub candidates: Vec<PathBuf>,
     /// `[fmu.parameters]`, sorted by name.
     pub parameters: Vec<Located<(String, ParamValue)>>,
@@ -645,15 +645,16 @@ impl Scenario {
                 candidates.push(written.clone());
             } else {
                 candidates.push(pdir.join(&written));
-                if let Some(ws) = &workspace {
-                    candidates.push(ws.join(&written));
-                }
-                // Build products: `target/...` also under a relocated Cargo target directory.
+                // Build products: `target/...` under a relocated Cargo target directory comes
+                // before the workspace's own `target/`, which then holds stale products if any.
                 if let (Ok(rest), Some(target)) = (
                     written.strip_prefix("target"),
                     std::env::var_os("CARGO_TARGET_DIR"),
                 ) {
                     candidates.push(PathBuf::from(target).join(rest));
+                }
+                if let Some(ws) = &workspace {
+                    candidates.push(ws.join(&written));
                 }
             }
             let mut parameters = Vec::new();
