@@ -132,6 +132,23 @@ pub struct Ils {
     pub gs: GlideSlope,
 }
 
+/// The angular part of [`IlsSignal`] ([`Ils::deviations`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct IlsDeviations {
+    /// Localizer angular deviation (rad), positive = aircraft right of the course line.
+    pub loc_dev: f64,
+    /// Distance to the localizer antenna along the runway axis (m).
+    pub loc_distance: f64,
+    /// Localizer inside its coverage volume.
+    pub loc_valid: bool,
+    /// Glide-path angular deviation (rad), positive = above the path.
+    pub gs_dev: f64,
+    /// Horizontal distance to the glide-path antenna (m).
+    pub gs_distance: f64,
+    /// Glide path inside its coverage volume.
+    pub gs_valid: bool,
+}
+
 /// What an ILS receiver outputs for one antenna position.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct IlsSignal {
@@ -206,16 +223,15 @@ impl Ils {
         (LOC_HALF_SECTOR_WIDTH / self.loc_antenna().x).atan()
     }
 
-    /// Receiver outputs for an antenna at runway-frame position `p` (m). Pure function; noise,
-    /// filtering and failure modes belong to the sensor model of the caller.
-    pub fn receive(&self, p: Vec3) -> IlsSignal {
+    /// The angular deviations and validity flags of [`Ils::receive`] alone, without the DDMs,
+    /// dots and distances (which cost two `exp` and two `tan`): what an ideal receiver's
+    /// deviation outputs need, e.g. once per communication step.
+    pub fn deviations(&self, p: Vec3) -> IlsDeviations {
         // Localizer.
         let la = self.loc_antenna();
-        let theta_h = self.loc_half_sector();
         let d_loc = la.x - p.x;
         let y_rel = p.y - la.y - self.loc.alignment_error * (la.x - p.x) / la.x;
         let loc_dev = y_rel.atan2(d_loc);
-        let loc_ddm = -ddm_shape(loc_dev, theta_h, LOC_DDM_SECTOR_EDGE, self.loc.ddm_max);
         let horiz_loc = d_loc.hypot(p.y - la.y);
         let slant_loc = horiz_loc.hypot(p.z - la.z);
         let elev_loc = (la.z - p.z).atan2(horiz_loc);
@@ -231,13 +247,6 @@ impl Ils {
         let d_gs = dx.hypot(dy);
         let elev = (ga.z - p.z).atan2(d_gs);
         let theta = self.gs.angle;
-        let gs_dev = elev - theta;
-        let gs_ddm = ddm_shape(
-            gs_dev,
-            GS_REF_FRACTION * theta * GS_DDM_LINEAR / GS_DDM_REF,
-            GS_DDM_LINEAR,
-            self.gs.ddm_max,
-        );
         // Azimuth about the runway axis as seen from the glide-path antenna.
         let gs_az = (p.y - self.loc.lateral_offset).atan2(dx);
         let gs_valid = dx > 0.0
@@ -245,20 +254,46 @@ impl Ils {
             && d_gs.hypot(p.z - ga.z) <= self.gs.range
             && elev >= self.gs.min_elevation_fraction * theta
             && elev <= self.gs.max_elevation_fraction * theta;
-
-        IlsSignal {
-            loc_ddm,
+        IlsDeviations {
             loc_dev,
-            loc_dots: loc_ddm / LOC_DDM_PER_DOT,
-            loc_lateral: d_loc * loc_dev.tan(),
             loc_distance: d_loc,
             loc_valid,
-            gs_ddm,
-            gs_dev,
-            gs_dots: gs_ddm / GS_DDM_PER_DOT,
-            gs_vertical: d_gs * gs_dev.tan(),
+            gs_dev: elev - theta,
             gs_distance: d_gs,
             gs_valid,
+        }
+    }
+
+    /// Receiver outputs for an antenna at runway-frame position `p` (m). Pure function; noise,
+    /// filtering and failure modes belong to the sensor model of the caller.
+    pub fn receive(&self, p: Vec3) -> IlsSignal {
+        let d = self.deviations(p);
+        let loc_ddm = -ddm_shape(
+            d.loc_dev,
+            self.loc_half_sector(),
+            LOC_DDM_SECTOR_EDGE,
+            self.loc.ddm_max,
+        );
+        let theta = self.gs.angle;
+        let gs_ddm = ddm_shape(
+            d.gs_dev,
+            GS_REF_FRACTION * theta * GS_DDM_LINEAR / GS_DDM_REF,
+            GS_DDM_LINEAR,
+            self.gs.ddm_max,
+        );
+        IlsSignal {
+            loc_ddm,
+            loc_dev: d.loc_dev,
+            loc_dots: loc_ddm / LOC_DDM_PER_DOT,
+            loc_lateral: d.loc_distance * d.loc_dev.tan(),
+            loc_distance: d.loc_distance,
+            loc_valid: d.loc_valid,
+            gs_ddm,
+            gs_dev: d.gs_dev,
+            gs_dots: gs_ddm / GS_DDM_PER_DOT,
+            gs_vertical: d.gs_distance * d.gs_dev.tan(),
+            gs_distance: d.gs_distance,
+            gs_valid: d.gs_valid,
         }
     }
 }
@@ -384,5 +419,29 @@ mod tests {
         i.loc.alignment_error = 7.5;
         let s = i.receive(Vec3::new(0.0, 7.5, -15.0));
         assert!(s.loc_ddm.abs() < 1e-12);
+    }
+
+    /// The deviations alone are exactly the corresponding fields of the full signal, inside
+    /// and outside the coverage volumes.
+    #[test]
+    fn deviations_are_the_signals_angles() {
+        let mut i = ils();
+        i.loc.alignment_error = 3.0;
+        for &(x, y, z) in &[
+            (-5000.0, 30.0, -280.0),
+            (-20_000.0, -900.0, -1200.0),
+            (-60_000.0, 40.0, -3000.0),
+            (500.0, 2.0, -3.0),
+            (4000.0, 0.0, -10.0),
+            (-3000.0, 8000.0, -500.0),
+        ] {
+            let p = Vec3::new(x, y, z);
+            let (s, d) = (i.receive(p), i.deviations(p));
+            assert_eq!(d.loc_dev.to_bits(), s.loc_dev.to_bits());
+            assert_eq!(d.gs_dev.to_bits(), s.gs_dev.to_bits());
+            assert_eq!((d.loc_valid, d.gs_valid), (s.loc_valid, s.gs_valid));
+            assert_eq!(d.loc_distance, s.loc_distance);
+            assert_eq!(d.gs_distance, s.gs_distance);
+        }
     }
 }

@@ -142,10 +142,10 @@ impl Ellipsoid {
         self.ecef_to_geodetic_trig_lon(r, true)
     }
 
-    /// [`Ellipsoid::ecef_to_geodetic_trig`]; without `with_lon` the longitude itself
-    /// (an `atan2`) is not computed off the polar axis and returned as 0 (sin λ and
-    /// cos λ are).
-    pub fn ecef_to_geodetic_trig_lon(&self, r: Vec3, with_lon: bool) -> (Geodetic, [f64; 4]) {
+    /// [`Ellipsoid::ecef_to_geodetic_trig`]; without `with_angles` the latitude and
+    /// longitude themselves (an `atan` and an `atan2`) are not computed off the polar axis
+    /// and returned as NaN (their sines and cosines and the height are).
+    pub fn ecef_to_geodetic_trig_lon(&self, r: Vec3, with_angles: bool) -> (Geodetic, [f64; 4]) {
         let e2 = self.e2();
         let a = self.a;
         let b = self.b();
@@ -158,7 +158,11 @@ impl Ellipsoid {
             let (sl, cl) = g.lon.sin_cos();
             return (g, [sp, cp, sl, cl]);
         }
-        let lon = if with_lon { r.y.atan2(r.x) } else { 0.0 };
+        let lon = if with_angles {
+            r.y.atan2(r.x)
+        } else {
+            f64::NAN
+        };
         let (sl, cl) = (r.y / p, r.x / p);
         let (u, v) = (a * r.z, b * p);
         let w = (u * u + v * v).sqrt();
@@ -174,7 +178,7 @@ impl Ellipsoid {
                 break;
             }
         }
-        let lat = t.atan();
+        let lat = if with_angles { t.atan() } else { f64::NAN };
         let c = 1.0 / (1.0 + t * t).sqrt();
         let s = t * c;
         let n = a / (1.0 - e2 * s * s).sqrt();

@@ -222,20 +222,15 @@ impl Term {
     }
 
     /// Evaluate the term from [`AeroInputs::values`] (what [`Term::eval`] does, without
-    /// the per-variable dispatch).
-    #[inline]
+    /// the per-variable dispatch). Inlined into the coefficient sums: most terms are a
+    /// constant derivative times one variable, which then costs a load and a multiply;
+    /// the table look-ups stay out of line.
+    #[inline(always)]
     pub fn eval_values(&mut self, v: &[f64; N_VARS]) -> f64 {
-        let mut y = match *self.inputs.as_slice() {
-            [] => self.table.eval(&[]),
-            [a] => self.table.eval(&[v[a as usize]]),
-            [a, b] => self.table.eval(&[v[a as usize], v[b as usize]]),
-            ref inputs => {
-                let mut args = [0.0; crate::table::MAX_DIMS];
-                for (a, var) in args.iter_mut().zip(inputs) {
-                    *a = v[*var as usize];
-                }
-                self.table.eval(&args[..inputs.len()])
-            }
+        let mut y = if self.inputs.is_empty() {
+            self.table.eval(&[])
+        } else {
+            self.table_value(v)
         };
         match *self.multiply.as_slice() {
             [] => y,
@@ -246,6 +241,23 @@ impl Term {
                     y *= v[*m as usize];
                 }
                 y
+            }
+        }
+    }
+
+    /// The table's value at the term's inputs (one or more).
+    #[inline(never)]
+    fn table_value(&mut self, v: &[f64; N_VARS]) -> f64 {
+        match *self.inputs.as_slice() {
+            [] => self.table.eval(&[]),
+            [a] => self.table.eval(&[v[a as usize]]),
+            [a, b] => self.table.eval(&[v[a as usize], v[b as usize]]),
+            ref inputs => {
+                let mut args = [0.0; crate::table::MAX_DIMS];
+                for (a, var) in args.iter_mut().zip(inputs) {
+                    *a = v[*var as usize];
+                }
+                self.table.eval(&args[..inputs.len()])
             }
         }
     }

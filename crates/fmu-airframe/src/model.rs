@@ -327,24 +327,27 @@ impl Airframe {
 
 /// Air data for a state over an Earth model, with wind (NED) and ISA offset.
 pub fn air_data(eom: &Eom, s: &RigidBodyState, wind_ned: Vec3, delta_isa: f64) -> AirData {
-    air_data_with(eom, s, wind_ned, delta_isa, true)
+    air_data_with(eom, s, wind_ned, delta_isa, true, true)
 }
 
-/// [`air_data`]; unless `full`, `cas` is left 0 (it costs two `powf`) and `pos.lon`
-/// NaN (an `atan2`): what an RK4 stage's loads do not read.
+/// [`air_data`]; unless `angles`, `pos.lat` and `pos.lon` are NaN (an `atan` and an
+/// `atan2`), unless `cas`, `cas` is 0 (a `powf`): what an RK4 stage's loads need not read.
 #[inline]
 fn air_data_with(
     eom: &Eom,
     s: &RigidBodyState,
     wind_ned: Vec3,
     delta_isa: f64,
-    full: bool,
+    angles: bool,
+    cas: bool,
 ) -> AirData {
     let (mut pos, trig) = eom
         .earth
         .ellipsoid()
-        .ecef_to_geodetic_trig_lon(s.pos_ecef, full);
-    if !full {
+        .ecef_to_geodetic_trig_lon(s.pos_ecef, angles);
+    if !angles {
+        // Near the polar axis the conversion returns the angles anyway.
+        pos.lat = f64::NAN;
         pos.lon = f64::NAN;
     }
     let c_ne = environment::wgs84::dcm_ecef_to_ned_trig(trig);
@@ -368,7 +371,7 @@ fn air_data_with(
         beta,
         mach,
         qbar: 0.5 * atm.rho * tas * tas,
-        cas: if full {
+        cas: if cas {
             atmosphere::cas_from_mach(mach, atm.p)
         } else {
             0.0
@@ -438,14 +441,14 @@ fn compute_loads(
     held: Option<&[f64]>,
 ) -> LoadBreakdown {
     // Only the Bartel & Young lapse reads the calibrated airspeed; nothing here the
-    // longitude.
+    // latitude or longitude.
     let ad = af.cached_air(s).unwrap_or_else(|| {
-        let full = af
+        let cas = af
             .aircraft
             .engines
             .iter()
             .any(|e| !matches!(e.lapse, crate::engine::Lapse::Mattingly { .. }));
-        air_data_with(&af.eom, s, af.wind_ned, af.delta_isa, full)
+        air_data_with(&af.eom, s, af.wind_ned, af.delta_isa, false, cas)
     });
     let rates = if af.damping_uses_inertial_rates {
         s.omega_bi

@@ -164,7 +164,7 @@ impl Airframe {
         };
         if let (Some(ils), Some(dest)) = (ils, self.runway.as_ref()) {
             // The emitters stand at the destination runway.
-            let sig = ils.receive(dest.ecef_to_runway(s.pos_ecef));
+            let sig = ils.deviations(dest.ecef_to_runway(s.pos_ecef));
             out.ils_loc_dev = sig.loc_dev;
             out.ils_gs_dev = sig.gs_dev;
             out.ils_valid = sig.loc_valid && sig.gs_valid;

@@ -258,16 +258,11 @@ impl Table {
     fn eval_1d(&mut self, x0: f64) -> f64 {
         let (i, f) = self.locate(0, x0);
         let s0 = self.step(0);
-        let v = self.values.as_slice();
-        let mut sum = 0.0;
-        let w = 1.0 - f;
-        if w != 0.0 {
-            sum += w * v[i];
-        }
-        if f != 0.0 {
-            sum += f * v[i + s0];
-        }
-        sum
+        let v = &self.values[i..];
+        // Straight-line: a zero weight adds ±0 to the sum, which leaves it unchanged (the
+        // values are finite), so this equals the general form that skips such corners.
+        let sum = 0.0 + (1.0 - f) * v[0];
+        sum + f * v[s0]
     }
 
     /// [`Table::eval_nd`] for two axes: the same corner weights, order and sums.
@@ -277,21 +272,13 @@ impl Table {
         let (i1, f1) = self.locate(1, x1);
         let base = i0 * self.strides[0] + i1 * self.strides[1];
         let (s0, s1) = (self.step(0), self.step(1));
-        let v = self.values.as_slice();
+        let v = &self.values[base..];
         let (g0, g1) = (1.0 - f0, 1.0 - f1);
-        let corners = [
-            (g0 * g1, base),
-            (f0 * g1, base + s0),
-            (g0 * f1, base + s1),
-            (f0 * f1, base + s0 + s1),
-        ];
-        let mut sum = 0.0;
-        for (w, idx) in corners {
-            if w != 0.0 {
-                sum += w * v[idx];
-            }
-        }
-        sum
+        // Straight-line, as in `eval_1d`.
+        let mut sum = 0.0 + g0 * g1 * v[0];
+        sum += f0 * g1 * v[s0];
+        sum += g0 * f1 * v[s1];
+        sum + f0 * f1 * v[s0 + s1]
     }
 
     /// General multilinear interpolation over `d` ≥ 1 axes.
