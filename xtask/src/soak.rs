@@ -1,6 +1,8 @@
 //! Memory checks: every packaged FMU under Valgrind memcheck, instantiate →
-//! run → save/restore state → free, repeated. `cargo xtask test` runs a small
-//! count; `cargo xtask soak` the full 1,000 runs of 10 s per FMU.
+//! run → save/restore state → free, repeated, then the same natively, where the resident
+//! memory after the last run must equal that after the first (allocator slack aside).
+//! `cargo xtask test` runs a small count; `cargo xtask soak` the full 1,000 runs of 10 s
+//! per FMU.
 
 use crate::package::{root, target_dir};
 use std::process::Command;
@@ -78,8 +80,48 @@ pub fn memcheck(count: usize, seconds: f64) -> Result<(), String> {
             return Err(format!("memcheck failed for {}:\n{text}", fmu.display()));
         }
         println!("memcheck clean: {}", text.trim());
+        // Under Valgrind the RSS holds its shadow memory and the queue of freed blocks it
+        // keeps to catch use-after-free, so the growth per instance is measured natively.
+        let native = Command::new(&driver)
+            .arg(&fmu)
+            .arg(count.to_string())
+            .arg(seconds.to_string())
+            .output()
+            .map_err(|e| format!("fmu-soak: {e}"))?;
+        let text = String::from_utf8_lossy(&native.stdout).trim().to_string();
+        if !native.status.success() {
+            return Err(format!(
+                "native soak failed for {}:\n{text}{}",
+                fmu.display(),
+                String::from_utf8_lossy(&native.stderr)
+            ));
+        }
+        let (first, last) =
+            rss_pair(&text).ok_or_else(|| format!("fmu-soak printed no RSS figures: {text}"))?;
+        if last > first + RSS_SLACK_KIB {
+            return Err(format!(
+                "memory grows with the instance count for {}: {text} (allowed: {RSS_SLACK_KIB} KiB of allocator slack)",
+                fmu.display()
+            ));
+        }
+        println!("native RSS flat: {text}");
     }
     Ok(())
+}
+
+/// Allocator slack allowed between the RSS after the first and after the last native run
+/// (KiB): glibc keeps freed chunks mapped, so the high-water mark settles over the first
+/// runs (about 200 KiB for the Airframe, whether 100 or 3,000 runs follow).
+const RSS_SLACK_KIB: u64 = 1024;
+
+/// (RSS after the first run, after all runs) in KiB from the soak driver's line
+/// `…, RSS after first run A KiB, after all B KiB`.
+fn rss_pair(line: &str) -> Option<(u64, u64)> {
+    let after = |key: &str| -> Option<u64> {
+        let rest = &line[line.find(key)? + key.len()..];
+        rest.split_whitespace().next()?.parse().ok()
+    };
+    Some((after("after first run ")?, after("after all ")?))
 }
 
 /// Long run: the gate-to-gate `city-pair` mission `n` times back to back in this process, on
@@ -146,4 +188,14 @@ pub fn missions(n: usize) -> Result<(), String> {
     }
     println!("{n} city-pair missions: bit-identical, RSS flat at {rss_2} kB");
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn rss_pair_reads_the_driver_line() {
+        let l = "target/fmu/Gain.fmu: 1000 runs of 10 s, RSS after first run 2840 KiB, after all 2904 KiB";
+        assert_eq!(super::rss_pair(l), Some((2840, 2904)));
+        assert_eq!(super::rss_pair("no figures"), None);
+    }
 }
