@@ -334,19 +334,41 @@ impl GroundEffect {
                 let x = (16.0 * hb).powi(2);
                 from_drag(x / (1.0 + x))
             }
-            GroundEffectModel::PhillipsHunsaker => {
-                let ra = self.aspect_ratio;
-                let rt = self.taper_ratio;
-                let dd = 1.0 - 0.157 * (rt.powf(0.775) - 0.373) * (ra.powf(0.417) - 1.27);
-                let zd = 1.0
-                    - dd * (-4.74 * hb.powf(0.814)).exp()
-                    - hb * hb * (-3.88 * hb.powf(0.758)).exp();
-                let dl = 1.0 - 2.25 * (rt.powf(0.00273) - 0.997) * (ra.powf(0.717) + 13.6);
-                let zl = 1.0
-                    + dl * 288.0 * hb.powf(0.787) * (-9.14 * hb.powf(0.327)).exp() / ra.powf(0.882);
-                (zl, zd.clamp(0.0, 1.0))
-            }
+            GroundEffectModel::PhillipsHunsaker => self.phillips_hunsaker().factors(hb),
         }
+    }
+
+    /// The planform constants of the Phillips & Hunsaker correlations.
+    fn phillips_hunsaker(&self) -> PhillipsHunsaker {
+        let ra = self.aspect_ratio;
+        let rt = self.taper_ratio;
+        let dl = 1.0 - 2.25 * (rt.powf(0.00273) - 0.997) * (ra.powf(0.717) + 13.6);
+        PhillipsHunsaker {
+            dd: 1.0 - 0.157 * (rt.powf(0.775) - 0.373) * (ra.powf(0.417) - 1.27),
+            dl_288: dl * 288.0,
+            ra_0882: ra.powf(0.882),
+        }
+    }
+}
+
+/// Phillips & Hunsaker planform constants (physics.md §4.3): δ_D, 288·δ_L and R_A^0.882,
+/// which depend on the aspect and taper ratios alone (five `powf`, computed once).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct PhillipsHunsaker {
+    dd: f64,
+    dl_288: f64,
+    ra_0882: f64,
+}
+
+impl PhillipsHunsaker {
+    /// (ζ_L, ζ_D) at h/b = `hb` (already clamped to ≥ 0.01).
+    #[inline]
+    fn factors(&self, hb: f64) -> (f64, f64) {
+        let zd = 1.0
+            - self.dd * (-4.74 * hb.powf(0.814)).exp()
+            - hb * hb * (-3.88 * hb.powf(0.758)).exp();
+        let zl = 1.0 + self.dl_288 * hb.powf(0.787) * (-9.14 * hb.powf(0.327)).exp() / self.ra_0882;
+        (zl, zd.clamp(0.0, 1.0))
     }
 }
 
@@ -417,6 +439,7 @@ fn sum(terms: &mut [Term], v: &[f64; N_VARS]) -> f64 {
 struct FarField {
     key: Option<GroundEffect>,
     hb_far: f64,
+    constants: PhillipsHunsaker,
 }
 
 impl PartialEq for FarField {
@@ -435,10 +458,9 @@ impl FarField {
     /// derivatives are negative there), and a term below 2⁻⁵⁴ leaves 1 ± term = 1
     /// after rounding, so 2⁻⁶⁰ leaves a wide margin for the rounding of the terms.
     fn threshold(g: &GroundEffect) -> f64 {
-        let (ra, rt) = (g.aspect_ratio, g.taper_ratio);
-        let dd = 1.0 - 0.157 * (rt.powf(0.775) - 0.373) * (ra.powf(0.417) - 1.27);
-        let dl = 1.0 - 2.25 * (rt.powf(0.00273) - 0.997) * (ra.powf(0.717) + 13.6);
-        let kc = (dl * 288.0 / ra.powf(0.882)).abs();
+        let c = g.phillips_hunsaker();
+        let dd = c.dd;
+        let kc = (c.dl_288 / c.ra_0882).abs();
         let tiny = (2.0f64).powi(-60);
         let small = |x: f64| {
             let a = dd.abs() * (-4.74 * x.powf(0.814)).exp();
@@ -503,11 +525,14 @@ impl AeroModel {
                 self.far = FarField {
                     key: Some(g),
                     hb_far: FarField::threshold(&g),
+                    constants: g.phillips_hunsaker(),
                 };
             }
-            if h_over_b.max(0.01) >= self.far.hb_far {
+            let hb = h_over_b.max(0.01);
+            if hb >= self.far.hb_far {
                 return (1.0, 1.0);
             }
+            return self.far.constants.factors(hb);
         }
         g.factors(h_over_b)
     }

@@ -331,9 +331,9 @@ impl GearSet {
         let mut force = [0.0; 3];
         let mut moment = [0.0; 3];
         let mut any = false;
+        let c = Dcm::from_euler(euler[0], euler[1], euler[2]);
         for (i, lo) in legs_out.iter_mut().enumerate() {
             let d = &self.data.legs[i];
-            let c = Dcm::from_euler(euler[0], euler[1], euler[2]);
             let r = sub(d.position, kin.cg);
             let r_s = sub(r, [0.0, 0.0, self.legs[i].strut.s]);
             // contact point: tyre bottom moved up by the tyre deflection along the runway normal

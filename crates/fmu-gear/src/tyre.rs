@@ -79,24 +79,41 @@ impl LongitudinalShape {
         }
     }
 
-    fn peak(&self) -> f64 {
-        if self.c3 > 0.0 {
-            self.raw(self.s_peak())
-        } else {
-            self.raw(1.0)
-        }
+    /// (slip ratio of the peak, raw curve value there): the peak the curve is normalised by.
+    fn peak_point(&self) -> (f64, f64) {
+        let s = self.s_peak();
+        (
+            s,
+            if self.c3 > 0.0 {
+                self.raw(s)
+            } else {
+                self.raw(1.0)
+            },
+        )
     }
 
     /// Normalised curve μ(s)/μ_peak for |s| ≤ 1, odd in s.
     pub fn norm(&self, s: f64) -> f64 {
-        let a = s.abs().min(1.0);
-        (self.raw(a) / self.peak()).copysign(s)
+        self.norm_by(s, self.peak_point().1)
     }
 
     /// Slope d(norm)/ds at |s| (≥ 0 clipped, for the implicit Jacobian).
     pub fn dnorm(&self, s: f64) -> f64 {
+        self.dnorm_by(s, self.peak_point().1)
+    }
+
+    /// [`LongitudinalShape::norm`] with the raw peak value `peak` evaluated once.
+    #[inline]
+    fn norm_by(&self, s: f64, peak: f64) -> f64 {
         let a = s.abs().min(1.0);
-        ((self.c1 * self.c2 * (-self.c2 * a).exp() - self.c3) / self.peak()).max(0.0)
+        (self.raw(a) / peak).copysign(s)
+    }
+
+    /// [`LongitudinalShape::dnorm`] with the raw peak value `peak` evaluated once.
+    #[inline]
+    fn dnorm_by(&self, s: f64, peak: f64) -> f64 {
+        let a = s.abs().min(1.0);
+        ((self.c1 * self.c2 * (-self.c2 * a).exp() - self.c3) / peak).max(0.0)
     }
 }
 
@@ -270,9 +287,11 @@ impl Wheel {
         let sx = p.relaxation_x;
         let lam = speed / sx;
         let x0 = self.x;
-        let curve = |x: f64| fz * mux * inp.shape.norm(x / sx);
-        let k = fz * mux * inp.shape.dnorm(x0 / sx) / sx;
-        let kx0 = fz * mux * inp.shape.dnorm(0.0) / sx;
+        // The curve's peak (a `ln` and an `exp`) once per step, not per evaluation.
+        let (s_peak, peak) = inp.shape.peak_point();
+        let curve = |x: f64| fz * mux * inp.shape.norm_by(x / sx, peak);
+        let k = fz * mux * inp.shape.dnorm_by(x0 / sx, peak) / sx;
+        let kx0 = fz * mux * inp.shape.dnorm_by(0.0, peak) / sx;
         let cx = 2.0 * zeta * (kx0 * m_sup).sqrt();
         let f0 = curve(x0);
         let w0 = self.omega;
@@ -298,7 +317,7 @@ impl Wheel {
         let fret = curve(x1) + cx * (x1 - x0) / h;
         self.x = x1;
         let s_d = x1 / sx;
-        self.mode_x = if s_d.abs() >= inp.shape.s_peak() {
+        self.mode_x = if s_d.abs() >= s_peak {
             if s_d > 0.0 {
                 Mode::Forward
             } else {
