@@ -313,7 +313,12 @@ impl EngineData {
 
     /// Thrust and fuel flow at the state and ambient conditions.
     pub fn output(&self, s: &EngineState, amb: &EngineAmbient) -> EngineOutput {
-        let tmax = self.max_available(amb);
+        self.output_at_max(s, amb, self.max_available(amb))
+    }
+
+    /// [`EngineData::output`] given `tmax` = [`EngineData::max_available`]`(amb)`.
+    #[inline]
+    pub fn output_at_max(&self, s: &EngineState, amb: &EngineAmbient, tmax: f64) -> EngineOutput {
         let fwd = tmax * self.thrust_fraction(s.n1);
         let net = fwd * self.reverse_factor(s);
         EngineOutput {
@@ -331,12 +336,40 @@ impl EngineData {
         1.0 - (1.0 + self.reverse_k) * s.reverser
     }
 
+    /// [`EngineData::max_available`] at `amb`, taken from `prev` (an engine and its maximum
+    /// at the same `amb`) when that engine has the same thrust model: the engines of a
+    /// twin share one lapse evaluation (up to four `powf` and a `ln` for Bartel & Young).
+    #[inline]
+    pub fn max_available_after(
+        &self,
+        prev: Option<(&EngineData, f64)>,
+        amb: &EngineAmbient,
+    ) -> f64 {
+        match prev {
+            Some((p, tmax)) if p.same_thrust_model(self) => tmax,
+            _ => self.max_available(amb),
+        }
+    }
+
+    /// Whether [`EngineData::max_available`] is the same function of the ambient for both.
+    fn same_thrust_model(&self, other: &EngineData) -> bool {
+        self.lapse == other.lapse
+            && self.max_thrust.to_bits() == other.max_thrust.to_bits()
+            && self.bypass_ratio.to_bits() == other.bypass_ratio.to_bits()
+    }
+
     /// Net thrust (N), what [`EngineData::output`] returns as `thrust`, given the
     /// state's thrust fraction `fraction` = [`EngineData::thrust_fraction`]`(s.n1)`
     /// (constant while N1 is held, e.g. over an RK4 step).
     #[inline]
     pub fn net_thrust(&self, s: &EngineState, fraction: f64, amb: &EngineAmbient) -> f64 {
-        self.max_available(amb) * fraction * self.reverse_factor(s)
+        self.net_thrust_at_max(s, fraction, self.max_available(amb))
+    }
+
+    /// [`EngineData::net_thrust`] given `tmax` = [`EngineData::max_available`]`(amb)`.
+    #[inline]
+    pub fn net_thrust_at_max(&self, s: &EngineState, fraction: f64, tmax: f64) -> f64 {
+        tmax * fraction * self.reverse_factor(s)
     }
 
     /// Fuel flow (kg/s) at forward thrust `t` (N).
@@ -391,6 +424,44 @@ mod tests {
             reverse_stow_time: 2.5,
             fuel: FuelModel::icao_from_points(0.107, 0.326, 0.961, 1.166, 5.2e-7),
         }
+    }
+
+    /// A twin's second engine reuses the first one's maximum thrust only when the thrust
+    /// model is the same; otherwise it evaluates its own.
+    #[test]
+    fn max_available_is_shared_only_between_equal_thrust_models() {
+        let amb = EngineAmbient {
+            pressure: 22_632.0,
+            temperature: 216.65,
+            mach: 0.78,
+            cas: 130.0,
+            altitude: 11_000.0,
+        };
+        let a = cfm56();
+        let mut b = cfm56();
+        b.name = "right".into();
+        b.position = Vec3::new(0.0, 5.7, 0.0);
+        let ta = a.max_available(&amb);
+        assert_eq!(b.max_available_after(Some((&a, ta)), &amb), ta);
+        // A sentinel shows the shared value is taken, not recomputed.
+        assert_eq!(b.max_available_after(Some((&a, -1.0)), &amb), -1.0);
+        for change in [
+            |e: &mut EngineData| e.max_thrust *= 1.1,
+            |e: &mut EngineData| e.bypass_ratio += 1.0,
+            |e: &mut EngineData| {
+                e.lapse = Lapse::Mattingly {
+                    throttle_ratio: 1.07,
+                }
+            },
+        ] {
+            let mut c = cfm56();
+            change(&mut c);
+            assert_eq!(
+                c.max_available_after(Some((&a, -1.0)), &amb),
+                c.max_available(&amb)
+            );
+        }
+        assert_eq!(a.max_available_after(None, &amb), ta);
     }
 
     #[test]

@@ -307,11 +307,16 @@ impl Airframe {
                 altitude: ad.pos.h,
             };
             let mut ff = 0.0;
+            let mut prev = None;
             for (i, e) in self.aircraft.engines.iter().enumerate() {
                 let thr = self.controls.throttle.get(i).copied().unwrap_or(0.0);
                 let rev = self.controls.reverse.get(i).copied().unwrap_or(0.0);
                 e.advance(&mut self.state.engines[i], thr, rev, h);
-                ff += e.output(&self.state.engines[i], &amb).fuel_flow;
+                let tmax = e.max_available_after(prev, &amb);
+                prev = Some((e, tmax));
+                ff += e
+                    .output_at_max(&self.state.engines[i], &amb, tmax)
+                    .fuel_flow;
             }
             self.state.fuel_used += self.aircraft.mass.burn(&mut self.state.mass, ff * h);
             self.state.alpha_dot = if ad.tas > self.aircraft.aero.reference.min_airspeed {
@@ -500,6 +505,7 @@ fn compute_loads(
     };
     let mut tf = Vec3::ZERO;
     let mut tm = Vec3::ZERO;
+    let mut prev = None;
     for (i, (e, st)) in af
         .aircraft
         .engines
@@ -511,7 +517,9 @@ fn compute_loads(
             Some(f) => f[i],
             None => e.thrust_fraction(st.n1),
         };
-        let fv = e.direction * e.net_thrust(st, fraction, &amb);
+        let tmax = e.max_available_after(prev, &amb);
+        prev = Some((e, tmax));
+        let fv = e.direction * e.net_thrust_at_max(st, fraction, tmax);
         tf += fv;
         tm += (e.position - m.cg).cross(fv);
     }

@@ -185,6 +185,7 @@ impl Airframe {
         out.thrust.resize(n, 0.0);
         out.n1.resize(n, 0.0);
         out.fuel_flow = 0.0;
+        let mut prev = None;
         for (i, (e, st)) in self
             .aircraft
             .engines
@@ -192,7 +193,9 @@ impl Airframe {
             .zip(&self.state.engines)
             .enumerate()
         {
-            let o = e.output(st, &amb);
+            let tmax = e.max_available_after(prev, &amb);
+            prev = Some((e, tmax));
+            let o = e.output_at_max(st, &amb, tmax);
             out.thrust[i] = o.thrust;
             out.n1[i] = o.n1;
             out.fuel_flow += o.fuel_flow;
