@@ -147,8 +147,10 @@ XSTEP = 0.01
 # models): cruise-turn 3e-12 .. 3e-10; city-pair 1.5e-7 .. 2.3e-6, the upper end in the EMA
 # torques and currents of the right aileron before city-pair-short switched its EMAs off
 # (peaks of 0.03 N m and 0.05 A), now in fcs.cmd.aileron.left; rto 3e-4 (libcosim's grid) and 3e-3
-# (fmpy's), where the stick/slip friction and anti-skid cycling of the gear and the track angle
-# of a nearly stopped aircraft (atan2 of velocities near 0) amplify ulp changes of t and h.
+# (fmpy's), where the stick/slip friction and anti-skid cycling of the gear amplify ulp changes
+# of t and h (2026-12-17, gear sub-step 2 ms: rto 7.8e-3 "ns" and 4.3e-3 "accumulate", both in the
+# nose strut rate; the track of the stopped aircraft, 0.18 on fmpy's grid, is left out, see
+# UNDEFINED_BELOW).
 # The tolerances leave a margin of 10 to 40 for model changes. They are what an importer with
 # our initialization and Jacobi coupling would have to meet (test_*_agrees_with_master).
 GRID_TOL = {"cruise-turn": 1e-8, "city-pair": 1e-4, "rto": 3e-2}
@@ -262,16 +264,34 @@ def assert_bit_exact(ours, columns, times, rows, what):
             f"ours {ours.data[k, j]!r}, other {b[k, j]!r}; max relative difference {rel.max():.3g}")
 
 
+# Angles of a velocity vector are undefined where it vanishes: the track below 0.1 m/s of
+# ground speed, α and β below 1 m/s of airspeed (a stopped aircraft's track is atan2 of two
+# velocities of 1e-7 m/s, which a ulp of t or h turns by a radian). scaled_error leaves those
+# rows of those columns out.
+UNDEFINED_BELOW = {
+    "airframe.nav.track": ("airframe.nav.gs", 0.1),
+    "airframe.air.alpha": ("airframe.air.tas", 1.0),
+    "airframe.air.beta": ("airframe.air.tas", 1.0),
+}
+
+
 def scaled_error(ours, columns, rows, first_row=0):
     """max over the common columns of max|difference| / max|ours| (the column's peak), for
-    rows[i] against our row first_row + i; returns (error, column)."""
+    rows[i] against our row first_row + i, without the rows where a column is undefined
+    (UNDEFINED_BELOW); returns (error, column)."""
     b = np.asarray(rows, dtype=float)
     idx = [(ours.columns.index(c), i) for i, c in enumerate(columns) if c in ours.columns]
     n = min(len(b), len(ours.data) - first_row)
     a = ours.data[first_row:first_row + n, [j for j, _ in idx]]
     b = b[:n, [i for _, i in idx]]
+    diff = np.abs(a - b)
+    for k, (j, _) in enumerate(idx):
+        ref = UNDEFINED_BELOW.get(ours.columns[j])
+        if ref and ref[0] in ours.columns:
+            speed = ours.data[first_row:first_row + n, ours.columns.index(ref[0])]
+            diff[np.abs(speed) < ref[1], k] = 0.0
     peak = np.abs(a).max(axis=0)
-    err = np.abs(a - b).max(axis=0) / np.where(peak > 0, peak, 1.0)
+    err = diff.max(axis=0) / np.where(peak > 0, peak, 1.0)
     j = int(np.argmax(err))
     return float(err[j]), ours.columns[idx[j][0]]
 
