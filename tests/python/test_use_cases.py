@@ -12,17 +12,20 @@ import tempfile
 
 import pytest
 
-from conftest import ROOT
+from conftest import FMU_DIR, ROOT
 
 KT = 0.514444
 FT = 0.3048
 
 
-def run(scenario):
-    out = pathlib.Path(tempfile.mkdtemp(prefix=f"uc-{scenario}-"))
-    subprocess.run(["cargo", "xtask", "run", scenario, "--no-package", "--out", str(out)],
+def run(scenario, name=None):
+    """Run a scenario (a name in scenarios/ or a file path); `name` is its `name` field when
+    that differs from `scenario`."""
+    name = name or scenario
+    out = pathlib.Path(tempfile.mkdtemp(prefix=f"uc-{name}-"))
+    subprocess.run(["cargo", "xtask", "run", str(scenario), "--no-package", "--out", str(out)],
                    cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
-    summary = json.loads((out / f"{scenario}.summary.json").read_text())
+    summary = json.loads((out / f"{name}.summary.json").read_text())
     return out, summary
 
 
@@ -153,6 +156,33 @@ def test_city_pair_flies_every_phase_of_table_1(city_pair):
     # (aircraft-data.md) for 45 min of cruise, plus climb, descent and 30 min of taxi:
     # 3-5.5 t is the plausible band for an A320-class aircraft.
     assert 3000.0 < m["fuel_burned_kg"] < 5500.0
+
+
+def test_city_pair_variable_step_agrees_with_10_ms_throughout(city_pair):
+    """The mission's macro step (50 ms, 10 ms near the ground at speed) changes nothing that
+    matters against 10 ms for the whole flight: the same flight states, fuel, touchdown and
+    stop point within the stated margins."""
+    d = pathlib.Path(tempfile.mkdtemp(prefix="uc-city-pair-10ms-"))
+    system = (ROOT / "scenarios" / "aircraft-system.toml").read_text()
+    (d / "aircraft-system.toml").write_text(system.replace('"target/fmu/', f'"{FMU_DIR}/'))
+    text = (ROOT / "scenarios" / "city-pair.toml").read_text()
+    head, rest = text.split("[step]\n", 1)
+    rest = rest[rest.index("\n[stop]"):]
+    name = "city-pair-10ms"
+    head = head.replace('name = "city-pair"', f'name = "{name}"')
+    assert f'name = "{name}"' in head
+    (d / f"{name}.toml").write_text(head + "[step]\nsize = 0.01\n" + rest)
+    _, fixed = run(d / f"{name}.toml", name)
+    _, var = city_pair
+    a, b = fixed["metrics"], var["metrics"]
+    assert fixed["step_policy"] == "fixed" and var["step_policy"] == "variable"
+    assert var["macro_steps"] < 0.5 * fixed["macro_steps"]
+    assert states(fixed) == states(var)
+    assert abs(a["fuel_burned_kg"] - b["fuel_burned_kg"]) < 2.0
+    assert abs(a["touchdown_distance_from_threshold_m"] - b["touchdown_distance_from_threshold_m"]) < 10.0
+    assert abs(a["touchdown_sink_rate_mps"] - b["touchdown_sink_rate_mps"]) < 0.1
+    assert abs(a["stop_distance_from_threshold_m"] - b["stop_distance_from_threshold_m"]) < 5.0
+    assert abs(a["max_cruise_altitude_error_ft"] - b["max_cruise_altitude_error_ft"]) < 20.0
 
 
 def test_city_pair_csv_stays_finite_and_on_the_plan(city_pair):
