@@ -429,6 +429,28 @@ pub fn extract_fmu(fmu: &Path, dir: &Path) -> Result<(), Error> {
     })
 }
 
+/// Name of the file [`Fmu::load_cached`] writes into an unpacked FMU directory.
+pub const UNPACKED_STAMP: &str = ".master-unpacked";
+
+/// What identifies the contents of a `.fmu` archive: every entry's name, size and CRC-32, read
+/// from the ZIP central directory (nothing is decompressed).
+pub fn archive_stamp(fmu: &Path) -> Result<String, Error> {
+    let file = std::fs::File::open(fmu).map_err(io_err(fmu))?;
+    let mut archive = zip::ZipArchive::new(file).map_err(|e| Error::InvalidFmu {
+        path: fmu.to_path_buf(),
+        message: format!("not a ZIP archive: {e}"),
+    })?;
+    let mut stamp = String::new();
+    for i in 0..archive.len() {
+        let e = archive.by_index_raw(i).map_err(|e| Error::InvalidFmu {
+            path: fmu.to_path_buf(),
+            message: format!("entry {i}: {e}"),
+        })?;
+        stamp.push_str(&format!("{} {} {:08x}\n", e.name(), e.size(), e.crc32()));
+    }
+    Ok(stamp)
+}
+
 /// Reads and parses `modelDescription.xml` directly from a `.fmu` archive, without extracting.
 pub fn read_model_description(fmu: &Path) -> Result<ModelDescription, Error> {
     use std::io::Read;
@@ -481,6 +503,37 @@ impl Fmu {
     pub fn load_into(path: impl AsRef<Path>, dir: impl AsRef<Path>) -> Result<Fmu, Error> {
         extract_fmu(path.as_ref(), dir.as_ref())?;
         Self::open(dir.as_ref(), None)
+    }
+
+    /// Loads `path` from `dir`, unpacking it there first unless `dir` already holds exactly
+    /// this archive's contents: the [`archive_stamp`] written into `dir/.master-unpacked` by
+    /// the last unpacking must equal the archive's. Anything else (no stamp, another FMU or
+    /// build, an interrupted unpacking, which leaves no stamp) is removed and unpacked afresh.
+    /// Repeated runs of a scenario and the rows of a sweep thus skip the decompression. The
+    /// directory is the master's: files changed inside it by hand are not detected.
+    pub fn load_cached(path: impl AsRef<Path>, dir: impl AsRef<Path>) -> Result<Fmu, Error> {
+        let (path, dir) = (path.as_ref(), dir.as_ref());
+        if !path.is_file() {
+            return Err(Error::MissingFile {
+                what: "FMU".into(),
+                path: path.to_path_buf(),
+                tried: vec![path.to_path_buf()],
+                location: None,
+            });
+        }
+        let stamp = archive_stamp(path)?;
+        let stamp_path = dir.join(UNPACKED_STAMP);
+        if std::fs::read_to_string(&stamp_path).is_ok_and(|s| s == stamp)
+            && let Ok(fmu) = Self::open(dir, None)
+        {
+            return Ok(fmu);
+        }
+        if dir.exists() {
+            std::fs::remove_dir_all(dir).map_err(io_err(dir))?;
+        }
+        extract_fmu(path, dir)?;
+        std::fs::write(&stamp_path, stamp).map_err(io_err(&stamp_path))?;
+        Self::open(dir, None)
     }
 
     /// Loads an already unpacked FMU directory.

@@ -557,19 +557,16 @@ fn unit_text(md: &ModelDescription, unit: Option<&str>) -> String {
 }
 
 impl Simulation {
-    /// Unpacks every FMU of the scenario into `work_dir/<instance>/`, instantiates it, and
-    /// resolves and checks every name, type and unit.
+    /// Unpacks every FMU of the scenario into `work_dir/<instance>/` (unless that directory
+    /// already holds the same archive: [`Fmu::load_cached`]), instantiates it, and resolves and
+    /// checks every name, type and unit.
     pub fn new(scenario: &Scenario, work_dir: impl AsRef<Path>) -> Result<Simulation, Error> {
         let work_dir = work_dir.as_ref();
         std::fs::create_dir_all(work_dir).map_err(io_err(work_dir))?;
         let mut nodes: Vec<Node> = Vec::new();
         for spec in &scenario.fmus {
             let path = spec.resolved_path()?;
-            let dir = work_dir.join(&spec.name);
-            if dir.exists() {
-                std::fs::remove_dir_all(&dir).map_err(io_err(&dir))?;
-            }
-            let fmu = Fmu::load_into(&path, &dir)?;
+            let fmu = Fmu::load_cached(&path, work_dir.join(&spec.name))?;
             if scenario.step.policy == StepPolicy::Variable {
                 let can = fmu
                     .model_description()

@@ -547,3 +547,78 @@ fn master_overhead_per_macro_step() {
         report.master_overhead_per_step_s
     );
 }
+
+/// `Fmu::load_cached` unpacks once per archive: a second load from the same directory reuses
+/// it (a file placed there survives), another archive (a different FMU, or the same FMU
+/// rebuilt) replaces it, and an unpacking without its stamp (interrupted) is redone.
+#[test]
+fn unpacked_fmus_are_reused_only_for_the_same_archive() {
+    let work = scratch("unpack-cache");
+    let dir = work.join("inst");
+    let ball = fmu_dir().join("BouncingBall.fmu");
+    let mass = fmu_dir().join("OscillatorMass.fmu");
+    let marker = dir.join("marker");
+    let name = |f: &Fmu| f.model_description().model_name.clone();
+
+    let f = Fmu::load_cached(&ball, &dir).unwrap();
+    assert_eq!(name(&f), "BouncingBall");
+    drop(f);
+    std::fs::write(&marker, "x").unwrap();
+    let f = Fmu::load_cached(&ball, &dir).unwrap();
+    assert_eq!(name(&f), "BouncingBall");
+    assert!(marker.exists(), "the same archive was unpacked again");
+    drop(f);
+
+    // Another archive: unpacked afresh.
+    let f = Fmu::load_cached(&mass, &dir).unwrap();
+    assert_eq!(name(&f), "OscillatorMass");
+    assert!(
+        !marker.exists(),
+        "a different archive reused the old directory"
+    );
+    drop(f);
+
+    // The same FMU with one entry changed (a rebuild): its stamp differs.
+    let rebuilt = work.join("BouncingBall.fmu");
+    {
+        use std::io::{Read, Write};
+        let mut src = zip::ZipArchive::new(std::fs::File::open(&ball).unwrap()).unwrap();
+        let mut out = zip::ZipWriter::new(std::fs::File::create(&rebuilt).unwrap());
+        for i in 0..src.len() {
+            let mut e = src.by_index(i).unwrap();
+            let (n, is_dir) = (e.name().to_string(), e.is_dir());
+            let opts = zip::write::SimpleFileOptions::default();
+            if is_dir {
+                out.add_directory(n, opts).unwrap();
+                continue;
+            }
+            let mut bytes = Vec::new();
+            e.read_to_end(&mut bytes).unwrap();
+            if n == "modelDescription.xml" {
+                bytes.extend_from_slice(b"\n<!-- rebuilt -->\n");
+            }
+            out.start_file(n, opts).unwrap();
+            out.write_all(&bytes).unwrap();
+        }
+        out.finish().unwrap();
+    }
+    assert_ne!(
+        master::fmu::archive_stamp(&ball).unwrap(),
+        master::fmu::archive_stamp(&rebuilt).unwrap()
+    );
+    drop(Fmu::load_cached(&ball, &dir).unwrap());
+    std::fs::write(&marker, "x").unwrap();
+    drop(Fmu::load_cached(&rebuilt, &dir).unwrap());
+    assert!(
+        !marker.exists(),
+        "a rebuilt archive reused the old directory"
+    );
+    let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
+    assert!(xml.contains("rebuilt"));
+
+    // No stamp (an interrupted unpacking): unpacked again.
+    std::fs::write(&marker, "x").unwrap();
+    std::fs::remove_file(dir.join(master::fmu::UNPACKED_STAMP)).unwrap();
+    drop(Fmu::load_cached(&rebuilt, &dir).unwrap());
+    assert!(!marker.exists(), "a directory without a stamp was reused");
+}
