@@ -1,6 +1,7 @@
 //! Accuracy of the FMU's default internal step (`solver.dt` = 20 ms, one RK4 step per
-//! 20 ms communication step) against a 1 ms reference, for the trimmed cruise and an
-//! elevator doublet at FL390 / M0.78 / 65 t. The README's "Performance" section quotes
+//! 20 ms communication step), and of the 50 ms step the city-pair mission uses in the air,
+//! against a 1 ms reference, for the trimmed cruise and an elevator doublet at FL390 / M0.78 /
+//! 65 t. The README's "Performance" section quotes
 //! the numbers this prints (`cargo test --release -p fmu-airframe --test solver_step -- --nocapture`).
 
 use environment::atmosphere;
@@ -17,6 +18,11 @@ type Trace = Vec<[f64; 5]>;
 /// Trimmed cruise, then an elevator doublet of `amp` rad (up for 1 s from t = 1 s,
 /// down for 1 s) if `amp` ≠ 0; `t_end` s at 20 ms steps, each in `substeps` RK4 steps.
 fn run(substeps: usize, amp: f64, t_end: f64) -> Trace {
+    run_at(0.02, substeps, amp, t_end)
+}
+
+/// [`run`] at communication steps of `dt` (s), sampled every `dt`.
+fn run_at(dt: f64, substeps: usize, amp: f64, t_end: f64) -> Trace {
     let mut af = Airframe::new(
         Aircraft::builtin("a320").expect("load a320"),
         EarthModel::Wgs84Rotating,
@@ -33,7 +39,6 @@ fn run(substeps: usize, amp: f64, t_end: f64) -> Trace {
             mass: 65_000.0,
         })
         .expect("cruise trim");
-    let dt = 0.02;
     let n = (t_end / dt).round() as usize;
     let mut out = Vec::with_capacity(n);
     for k in 0..n {
@@ -126,4 +131,43 @@ fn cruise_at_20_ms_matches_1_ms_reference() {
     assert!(e20[2] < 1e-5f64.to_radians(), "theta {}", e20[2]);
     assert!(e20[3] < 1e-3, "height {} m", e20[3]);
     assert!(e20[4] < 1e-4, "TAS {} m/s", e20[4]);
+}
+
+/// Every `every`-th sample of a trace, from sample `every − 1` (the samples at t = k·every·dt).
+fn every(a: &Trace, every: usize) -> Trace {
+    a.iter().skip(every - 1).step_by(every).copied().collect()
+}
+
+/// A 50 ms RK4 step, what the city-pair mission uses in the air (scenarios/city-pair.toml sets
+/// `solver.dt` = 0.05 and steps 50 ms there): the doublet and the cruise against the 1 ms
+/// reference, compared every 100 ms. Measured: the doublet within 0.3 % of its response
+/// (2.5 times the 20 ms error: first order in the step, from what is held over it), the cruise
+/// within 2e-5 deg of pitch and 2 mm of height after 60 s (asserted: 1 %, 1e-4 deg, 1 cm).
+#[test]
+fn a_50_ms_step_matches_1_ms_reference() {
+    let amp = 2f64.to_radians();
+    for (label, amp, t_end) in [("doublet", amp, 20.0), ("cruise 60 s", 0.0, 60.0)] {
+        let reference = every(&run(20, amp, t_end), 5);
+        let at_50 = every(&run_at(0.05, 1, amp, t_end), 2);
+        assert_eq!(reference.len(), at_50.len());
+        let e = worst(&at_50, &reference);
+        show(&format!("{label}, 50 ms vs 1 ms"), e);
+        if amp != 0.0 {
+            let size = excursion(&reference);
+            for i in 0..3 {
+                assert!(
+                    e[i] < 1e-2 * size[i],
+                    "channel {i}: {} vs {}",
+                    e[i],
+                    size[i]
+                );
+            }
+            assert!(e[3] < 0.02, "height {} m", e[3]);
+            assert!(e[4] < 2e-3, "TAS {} m/s", e[4]);
+        } else {
+            assert!(e[2] < 1e-4f64.to_radians(), "theta {}", e[2]);
+            assert!(e[3] < 1e-2, "height {} m", e[3]);
+            assert!(e[4] < 5e-4, "TAS {} m/s", e[4]);
+        }
+    }
 }
