@@ -391,9 +391,12 @@ LIBCOSIM_XFAIL = {
            "altitude with the gear initialised at zero kinematics, and the run fails in "
            "initialization (the trim at 72.69 t needs more than take-off thrust) or within its "
            "first steps (an input out of its range)",
-    "city-pair": "libcosim initialises FlightControl, LandingGear and Actuators from the zero "
-                 "outputs our FMUs report in Initialization Mode (they compute their initial "
-                 "outputs only in fmi2ExitInitializationMode), not from the airframe's trim",
+    "city-pair": "libcosim iterates the exchange in Initialization Mode (4 passes, one per "
+                 "FMU; from 8 passes on it is a fixed point), so the airframe trims with the "
+                 "FCS's, actuators' and gear's initial outputs as inputs; our master initialises "
+                 "in init_order and the airframe trims before those exist: the trim elevator "
+                 "differs by 1.1e-5 rad (measured 2026-12-17), which the closed loop carries to "
+                 "2-7 % of the small cruise pitch-rate and stabilizer peaks",
 }
 
 
