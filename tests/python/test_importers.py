@@ -151,7 +151,7 @@ XSTEP = 0.01
 # of t and h (2026-12-17, gear sub-step 2 ms: rto 7.8e-3 "ns" and 4.3e-3 "accumulate", both in the
 # nose strut rate; the track of the stopped aircraft, 0.18 on fmpy's grid, is left out, see
 # UNDEFINED_BELOW).
-# The tolerances leave a margin of 10 to 40 for model changes. They are what an importer with
+# The tolerances leave a margin of 4 (rto) to 400 for model changes. They are what an importer with
 # our initialization and Jacobi coupling would have to meet (test_*_agrees_with_master).
 GRID_TOL = {"cruise-turn": 1e-8, "city-pair": 1e-4, "rto": 3e-2}
 
@@ -285,12 +285,16 @@ def scaled_error(ours, columns, rows, first_row=0):
     a = ours.data[first_row:first_row + n, [j for j, _ in idx]]
     b = b[:n, [i for _, i in idx]]
     diff = np.abs(a - b)
+    size = np.abs(a)
     for k, (j, _) in enumerate(idx):
         ref = UNDEFINED_BELOW.get(ours.columns[j])
         if ref and ref[0] in ours.columns:
             speed = ours.data[first_row:first_row + n, ours.columns.index(ref[0])]
-            diff[np.abs(speed) < ref[1], k] = 0.0
-    peak = np.abs(a).max(axis=0)
+            undefined = np.abs(speed) < ref[1]
+            # left out of the difference and of the peak it is scaled by
+            diff[undefined, k] = 0.0
+            size[undefined, k] = 0.0
+    peak = size.max(axis=0)
     err = diff.max(axis=0) / np.where(peak > 0, peak, 1.0)
     j = int(np.argmax(err))
     return float(err[j]), ours.columns[idx[j][0]]

@@ -164,17 +164,20 @@ def test_city_pair_variable_step_agrees_with_10_ms_throughout(city_pair):
     stop point within the stated margins."""
     d = pathlib.Path(tempfile.mkdtemp(prefix="uc-city-pair-10ms-"))
     system = (ROOT / "scenarios" / "aircraft-system.toml").read_text()
-    (d / "aircraft-system.toml").write_text(system.replace('"target/fmu/', f'"{FMU_DIR}/'))
-    text = (ROOT / "scenarios" / "city-pair.toml").read_text()
-    head, rest = text.split("[step]\n", 1)
-    rest = rest[rest.index("\n[stop]"):]
+    fmus = FMU_DIR.resolve().as_posix()
+    (d / "aircraft-system.toml").write_text(system.replace('"target/fmu/', f'"{fmus}/'))
+    lines = (ROOT / "scenarios" / "city-pair.toml").read_text().splitlines()
+    # The [step] table (up to the next table) becomes a fixed 10 ms step.
+    i = lines.index("[step]")
+    j = next(k for k in range(i + 1, len(lines)) if lines[k].startswith("["))
     name = "city-pair-10ms"
-    head = head.replace('name = "city-pair"', f'name = "{name}"')
-    assert f'name = "{name}"' in head
-    (d / f"{name}.toml").write_text(head + "[step]\nsize = 0.01\n" + rest)
-    _, fixed = run(d / f"{name}.toml", name)
-    _, var = city_pair
+    assert lines.count('name = "city-pair"') == 1
+    lines = [f'name = "{name}"' if x == 'name = "city-pair"' else x for x in lines]
+    (d / f"{name}.toml").write_text("\n".join(lines[:i] + ["[step]", "size = 0.01", ""] + lines[j:]) + "\n")
+    out_fixed, fixed = run(d / f"{name}.toml", name)
+    out_var, var = city_pair
     a, b = fixed["metrics"], var["metrics"]
+    assert fixed["status"] == var["status"] == "stopped"
     assert fixed["step_policy"] == "fixed" and var["step_policy"] == "variable"
     assert var["macro_steps"] < 0.5 * fixed["macro_steps"]
     assert states(fixed) == states(var)
@@ -183,6 +186,18 @@ def test_city_pair_variable_step_agrees_with_10_ms_throughout(city_pair):
     assert abs(a["touchdown_sink_rate_mps"] - b["touchdown_sink_rate_mps"]) < 0.1
     assert abs(a["stop_distance_from_threshold_m"] - b["stop_distance_from_threshold_m"]) < 5.0
     assert abs(a["max_cruise_altitude_error_ft"] - b["max_cruise_altitude_error_ft"]) < 20.0
+    # Parked through the 900 s ramp-up at 50 ms (the gear's Gauss-Seidel coupling holds it; a
+    # Jacobi hold would not, crates/fmu-gear README): the same strut load, no creep.
+    def parked(path):
+        with open(path) as f:
+            rows = [r for r in csv.DictReader(f) if 5.0 < float(r["time"]) < 899.0]
+        fz = [float(r["gear.gear.left.strut.force"]) for r in rows]
+        x = [float(r["airframe.kin.rwy.x"]) for r in rows]
+        return sum(fz) / len(fz), max(fz) - min(fz), x[-1] - x[0]
+    (m10, r10, dx10), (m50, r50, dx50) = parked(out_fixed / f"{name}.csv"), parked(out_var / "city-pair.csv")
+    assert abs(m50 - m10) < 1e-3 * m10, (m50, m10)
+    assert r50 < 2.0 * r10 + 100.0, (r50, r10)
+    assert abs(dx50) < 0.01 and abs(dx10) < 0.01, (dx50, dx10)
 
 
 def test_city_pair_csv_stays_finite_and_on_the_plan(city_pair):

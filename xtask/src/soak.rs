@@ -121,7 +121,8 @@ fn rss_pair(line: &str) -> Option<(u64, u64)> {
         let rest = &line[line.find(key)? + key.len()..];
         rest.split_whitespace().next()?.parse().ok()
     };
-    Some((after("after first run ")?, after("after all ")?))
+    // The driver prints 0 when it cannot read /proc/self/status: no figure, not a pass.
+    Some((after("after first run ")?, after("after all ")?)).filter(|&(a, b)| a > 0 && b > 0)
 }
 
 /// Long run: the gate-to-gate `city-pair` mission `n` times back to back in this process, on
@@ -197,5 +198,7 @@ mod tests {
         let l = "target/fmu/Gain.fmu: 1000 runs of 10 s, RSS after first run 2840 KiB, after all 2904 KiB";
         assert_eq!(super::rss_pair(l), Some((2840, 2904)));
         assert_eq!(super::rss_pair("no figures"), None);
+        let unread = "x.fmu: 3 runs of 2 s, RSS after first run 0 KiB, after all 0 KiB";
+        assert_eq!(super::rss_pair(unread), None);
     }
 }

@@ -11,7 +11,8 @@
 //! The rows run in parallel on all cores (`--threads N` to choose), with std threads; each run
 //! has its own `master::Simulation`, i.e. its own FMU instances, in this one process. Each worker
 //! thread unpacks the FMUs into its own work directory (`target/master-work/sweep-<scenario>/wK`)
-//! for every run, so no two threads ever share a loaded binary's directory. A run's CSV and
+//! once and reuses them for its further runs (`master::Fmu::load_cached`), so no two threads
+//! ever share a loaded binary's directory. A run's CSV and
 //! summary go to `<out>/sweep/<scenario>/rows/<row>/`.
 //!
 //! The table `<out>/sweep/<scenario>/<doe-stem>.csv` has one line per DOE row, in row order:

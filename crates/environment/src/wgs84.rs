@@ -139,13 +139,20 @@ impl Ellipsoid {
     /// cos λ = X/p. Within 10⁻³ rad of the axis the latitude iteration of the
     /// original form is used.
     pub fn ecef_to_geodetic_trig(&self, r: Vec3) -> (Geodetic, [f64; 4]) {
-        self.ecef_to_geodetic_trig_lon(r, true)
+        self.geodetic_trig(r, true)
+    }
+
+    /// The height above the ellipsoid (m) and (sin φ, cos φ, sin λ, cos λ) of
+    /// [`Ellipsoid::ecef_to_geodetic_trig`], without the latitude and longitude themselves
+    /// (an `atan` and an `atan2` saved off the polar axis).
+    pub fn ecef_to_height_trig(&self, r: Vec3) -> (f64, [f64; 4]) {
+        let (g, trig) = self.geodetic_trig(r, false);
+        (g.h, trig)
     }
 
     /// [`Ellipsoid::ecef_to_geodetic_trig`]; without `with_angles` the latitude and
-    /// longitude themselves (an `atan` and an `atan2`) are not computed off the polar axis
-    /// and returned as NaN (their sines and cosines and the height are).
-    pub fn ecef_to_geodetic_trig_lon(&self, r: Vec3, with_angles: bool) -> (Geodetic, [f64; 4]) {
+    /// longitude are NaN off the polar axis.
+    fn geodetic_trig(&self, r: Vec3, with_angles: bool) -> (Geodetic, [f64; 4]) {
         let e2 = self.e2();
         let a = self.a;
         let b = self.b();

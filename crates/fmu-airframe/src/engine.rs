@@ -318,7 +318,12 @@ impl EngineData {
 
     /// [`EngineData::output`] given `tmax` = [`EngineData::max_available`]`(amb)`.
     #[inline]
-    pub fn output_at_max(&self, s: &EngineState, amb: &EngineAmbient, tmax: f64) -> EngineOutput {
+    pub(crate) fn output_at_max(
+        &self,
+        s: &EngineState,
+        amb: &EngineAmbient,
+        tmax: f64,
+    ) -> EngineOutput {
         let fwd = tmax * self.thrust_fraction(s.n1);
         let net = fwd * self.reverse_factor(s);
         EngineOutput {
@@ -340,7 +345,7 @@ impl EngineData {
     /// at the same `amb`) when that engine has the same thrust model: the engines of a
     /// twin share one lapse evaluation (up to four `powf` and a `ln` for Bartel & Young).
     #[inline]
-    pub fn max_available_after(
+    pub(crate) fn max_available_after(
         &self,
         prev: Option<(&EngineData, f64)>,
         amb: &EngineAmbient,
@@ -368,7 +373,7 @@ impl EngineData {
 
     /// [`EngineData::net_thrust`] given `tmax` = [`EngineData::max_available`]`(amb)`.
     #[inline]
-    pub fn net_thrust_at_max(&self, s: &EngineState, fraction: f64, tmax: f64) -> f64 {
+    pub(crate) fn net_thrust_at_max(&self, s: &EngineState, fraction: f64, tmax: f64) -> f64 {
         tmax * fraction * self.reverse_factor(s)
     }
 

@@ -332,29 +332,46 @@ impl Airframe {
 
 /// Air data for a state over an Earth model, with wind (NED) and ISA offset.
 pub fn air_data(eom: &Eom, s: &RigidBodyState, wind_ned: Vec3, delta_isa: f64) -> AirData {
-    air_data_with(eom, s, wind_ned, delta_isa, true, true)
+    let all = AirNeeds {
+        lat_lon: true,
+        cas: true,
+    };
+    air_data_with(eom, s, wind_ned, delta_isa, all)
 }
 
-/// [`air_data`]; unless `angles`, `pos.lat` and `pos.lon` are NaN (an `atan` and an
-/// `atan2`), unless `cas`, `cas` is 0 (a `powf`): what an RK4 stage's loads need not read.
+/// What of [`AirData`] an evaluation needs beyond the height, the atmosphere and the
+/// air-relative velocity: what an RK4 stage's loads need not read is skipped.
+#[derive(Debug, Clone, Copy)]
+struct AirNeeds {
+    /// `pos.lat` and `pos.lon` (an `atan` and an `atan2`); else NaN.
+    lat_lon: bool,
+    /// `cas` (a `powf`); else 0.
+    cas: bool,
+}
+
+/// [`air_data`] with only what `needs` asks for.
 #[inline]
 fn air_data_with(
     eom: &Eom,
     s: &RigidBodyState,
     wind_ned: Vec3,
     delta_isa: f64,
-    angles: bool,
-    cas: bool,
+    needs: AirNeeds,
 ) -> AirData {
-    let (mut pos, trig) = eom
-        .earth
-        .ellipsoid()
-        .ecef_to_geodetic_trig_lon(s.pos_ecef, angles);
-    if !angles {
-        // Near the polar axis the conversion returns the angles anyway.
-        pos.lat = f64::NAN;
-        pos.lon = f64::NAN;
-    }
+    let ellipsoid = eom.earth.ellipsoid();
+    let (pos, trig) = if needs.lat_lon {
+        ellipsoid.ecef_to_geodetic_trig(s.pos_ecef)
+    } else {
+        let (h, trig) = ellipsoid.ecef_to_height_trig(s.pos_ecef);
+        (
+            Geodetic {
+                lat: f64::NAN,
+                lon: f64::NAN,
+                h,
+            },
+            trig,
+        )
+    };
     let c_ne = environment::wgs84::dcm_ecef_to_ned_trig(trig);
     let c_bn = c_ne.mul_mat(&s.q_eb.to_dcm()).transpose();
     let v_air = s.vel_body - c_bn.mul_vec(wind_ned);
@@ -376,7 +393,7 @@ fn air_data_with(
         beta,
         mach,
         qbar: 0.5 * atm.rho * tas * tas,
-        cas: if cas {
+        cas: if needs.cas {
             atmosphere::cas_from_mach(mach, atm.p)
         } else {
             0.0
@@ -453,7 +470,11 @@ fn compute_loads(
             .engines
             .iter()
             .any(|e| !matches!(e.lapse, crate::engine::Lapse::Mattingly { .. }));
-        air_data_with(&af.eom, s, af.wind_ned, af.delta_isa, false, cas)
+        let needs = AirNeeds {
+            lat_lon: false,
+            cas,
+        };
+        air_data_with(&af.eom, s, af.wind_ned, af.delta_isa, needs)
     });
     let rates = if af.damping_uses_inertial_rates {
         s.omega_bi

@@ -536,7 +536,7 @@ fn three_metre_per_second_drop_without_bounce() {
     assert!((d.peak_strut[1] - d.peak_strut[2]).abs() < 1e-6 * d.peak_strut[1]);
 }
 
-/// The free-air shortcut (one step instead of 20 sub-steps while no tyre can reach the runway)
+/// The free-air shortcut (one step instead of the sub-steps while no tyre can reach the runway)
 /// changes nothing that matters: a 3 m/s landing from 3 m above the contact gives the same peak
 /// loads and strokes as the sub-stepped gear.
 #[test]
@@ -678,37 +678,49 @@ fn substep_study() {
             creep * 1e3,
             d.main_lift_off
         );
-        assert!(s.fz_error.abs() < 1e-3);
+        assert!(s.fz_error.abs() < 1e-5, "static load error {}", s.fz_error);
         assert!(!d.main_lift_off);
-        assert!(*creep < 1e-3);
         rows.push((
             d.peak_strut[LEFT],
             d.max_stroke[LEFT],
             dry.distance,
             ice.distance,
+            *creep,
         ));
     }
-    let (p0, s0, d0, i0) = rows[0];
-    for &(p, s, d, i) in &rows[1..] {
+    let (p0, s0, d0, i0, c0) = rows[0];
+    for &(p, s, d, i, c) in &rows[1..] {
         println!(
-            "  vs 0.125 ms: peak {:+.3} %, stroke {:+.3} %, dry {:+.3} m, ice {:+.3} m",
+            "  vs 0.125 ms: peak {:+.3} %, stroke {:+.3} %, dry {:+.3} m, ice {:+.3} m, creep {:+.1} %",
             (p - p0) / p0 * 100.0,
             (s - s0) / s0 * 100.0,
             d - d0,
-            i - i0
+            i - i0,
+            (c - c0) / c0 * 100.0
         );
-        // Up to 2 ms (the data file's value): within 0.5 % on the loads, 0.2 m on the stops.
+        // Up to 2 ms (measured at 2 ms: +0.17 %, +0.03 %, −3 cm, +0.2 cm, creep unchanged);
+        // asserted with a margin of 2 to 10.
         assert!(
-            (p - p0).abs() / p0 < 0.005,
-            "peak strut load depends on the sub-step"
+            (p - p0).abs() / p0 < 0.004,
+            "peak strut load {p} N against {p0} N"
         );
         assert!(
-            (s - s0).abs() / s0 < 0.005,
-            "max stroke depends on the sub-step"
+            (s - s0).abs() / s0 < 0.001,
+            "max stroke {s} m against {s0} m"
         );
-        assert!((d - d0).abs() < 0.2, "dry stop depends on the sub-step");
-        assert!((i - i0).abs() < 0.2, "ice stop depends on the sub-step");
+        assert!((d - d0).abs() < 0.08, "dry stop {d} m against {d0} m");
+        assert!((i - i0).abs() < 0.02, "ice stop {i} m against {i0} m");
+        assert!(
+            (c - c0).abs() < 0.1 * c0,
+            "parked creep {c} against {c0} m/min"
+        );
     }
+    // The data file's sub-step is one this study covers.
+    let file = GearData::a320().common.substep;
+    assert!(
+        file <= 0.002 + 1e-12,
+        "gear.toml sub-step {file} s is outside the study"
+    );
 }
 
 #[test]

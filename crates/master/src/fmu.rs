@@ -429,6 +429,19 @@ pub fn extract_fmu(fmu: &Path, dir: &Path) -> Result<(), Error> {
     })
 }
 
+/// The shared libraries [`Fmu::load_cached`] has loaded in this process (their paths), with
+/// the stamp of the archive each came from.
+static LOADED_LIBS: std::sync::Mutex<std::collections::BTreeMap<PathBuf, String>> =
+    std::sync::Mutex::new(std::collections::BTreeMap::new());
+
+/// The `binaries/linux64/*.so` entries an [`archive_stamp`] lists.
+fn stamp_libraries(stamp: &str) -> impl Iterator<Item = &str> {
+    stamp
+        .lines()
+        .filter_map(|l| l.split(' ').next())
+        .filter(|n| n.starts_with("binaries/linux64/") && n.ends_with(".so"))
+}
+
 /// Name of the file [`Fmu::load_cached`] writes into an unpacked FMU directory.
 pub const UNPACKED_STAMP: &str = ".master-unpacked";
 
@@ -508,9 +521,17 @@ impl Fmu {
     /// Loads `path` from `dir`, unpacking it there first unless `dir` already holds exactly
     /// this archive's contents: the [`archive_stamp`] written into `dir/.master-unpacked` by
     /// the last unpacking must equal the archive's. Anything else (no stamp, another FMU or
-    /// build, an interrupted unpacking, which leaves no stamp) is removed and unpacked afresh.
-    /// Repeated runs of a scenario and the rows of a sweep thus skip the decompression. The
-    /// directory is the master's: files changed inside it by hand are not detected.
+    /// build) is replaced: the archive is unpacked into a sibling directory, stamped there and
+    /// renamed into place, so an interrupted unpacking leaves no stamped partial tree and a
+    /// concurrent process either sees the old directory or the complete new one. Repeated
+    /// runs of a scenario and the rows of a sweep thus skip the decompression. The directory
+    /// is the master's: files changed inside it by hand are not detected.
+    ///
+    /// A shared library, once loaded, stays loaded until the process exits (our FMUs link
+    /// with `-z nodelete`, and `dlopen` of a loaded path returns the loaded image), so an
+    /// archive whose library this process has already loaded from `dir` out of another
+    /// archive is refused with [`Error::Invalid`] instead of pairing the new model description
+    /// with the old code.
     pub fn load_cached(path: impl AsRef<Path>, dir: impl AsRef<Path>) -> Result<Fmu, Error> {
         let (path, dir) = (path.as_ref(), dir.as_ref());
         if !path.is_file() {
@@ -523,17 +544,52 @@ impl Fmu {
         }
         let stamp = archive_stamp(path)?;
         let stamp_path = dir.join(UNPACKED_STAMP);
-        if std::fs::read_to_string(&stamp_path).is_ok_and(|s| s == stamp)
-            && let Ok(fmu) = Self::open(dir, None)
-        {
-            return Ok(fmu);
+        let abs = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
+        let libs: Vec<PathBuf> = stamp_libraries(&stamp).map(|l| abs.join(l)).collect();
+        let mut loaded = LOADED_LIBS.lock().unwrap_or_else(|e| e.into_inner());
+        let holds_ours = || std::fs::read_to_string(&stamp_path).is_ok_and(|s| s == stamp);
+        if !holds_ours() {
+            if let Some(lib) = libs
+                .iter()
+                .find(|l| loaded.get(*l).is_some_and(|s| *s != stamp))
+            {
+                return Err(Error::Invalid {
+                    message: format!(
+                        "cannot unpack {} into {}: this process has loaded {} from another archive, and a loaded library stays loaded until the process exits; use another work directory",
+                        path.display(),
+                        dir.display(),
+                        lib.display()
+                    ),
+                    location: None,
+                });
+            }
+            let name = dir.file_name().map(|n| n.to_string_lossy().into_owned());
+            let tmp = dir.with_file_name(format!(
+                ".{}.unpacking-{}",
+                name.unwrap_or_default(),
+                unique_suffix()
+            ));
+            extract_fmu(path, &tmp)?;
+            let tmp_stamp = tmp.join(UNPACKED_STAMP);
+            std::fs::write(&tmp_stamp, &stamp).map_err(io_err(&tmp_stamp))?;
+            if dir.exists() {
+                // The stamp first: should the removal stop half-way, no stamp is left.
+                let _ = std::fs::remove_file(&stamp_path);
+                std::fs::remove_dir_all(dir).map_err(io_err(dir))?;
+            }
+            if let Err(e) = std::fs::rename(&tmp, dir) {
+                let _ = std::fs::remove_dir_all(&tmp);
+                // Another process may have put the same archive there in the meantime.
+                if !holds_ours() {
+                    return Err(io_err(dir)(e));
+                }
+            }
         }
-        if dir.exists() {
-            std::fs::remove_dir_all(dir).map_err(io_err(dir))?;
+        let fmu = Self::open(dir, None)?;
+        for l in libs {
+            loaded.insert(l, stamp.clone());
         }
-        extract_fmu(path, dir)?;
-        std::fs::write(&stamp_path, stamp).map_err(io_err(&stamp_path))?;
-        Self::open(dir, None)
+        Ok(fmu)
     }
 
     /// Loads an already unpacked FMU directory.

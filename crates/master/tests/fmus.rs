@@ -549,10 +549,13 @@ fn master_overhead_per_macro_step() {
 }
 
 /// `Fmu::load_cached` unpacks once per archive: a second load from the same directory reuses
-/// it (a file placed there survives), another archive (a different FMU, or the same FMU
-/// rebuilt) replaces it, and an unpacking without its stamp (interrupted) is redone.
+/// it (a file placed there survives); another FMU replaces it; a rebuilt archive (one byte
+/// changed, same size: only the CRC differs) replaces what an earlier process unpacked, but
+/// is refused where this process has loaded the old build's library; and an unpacking
+/// without its stamp is redone.
 #[test]
 fn unpacked_fmus_are_reused_only_for_the_same_archive() {
+    use master::fmu::{UNPACKED_STAMP, archive_stamp, extract_fmu};
     let work = scratch("unpack-cache");
     let dir = work.join("inst");
     let ball = fmu_dir().join("BouncingBall.fmu");
@@ -569,7 +572,7 @@ fn unpacked_fmus_are_reused_only_for_the_same_archive() {
     assert!(marker.exists(), "the same archive was unpacked again");
     drop(f);
 
-    // Another archive: unpacked afresh.
+    // Another FMU (another library): unpacked afresh.
     let f = Fmu::load_cached(&mass, &dir).unwrap();
     assert_eq!(name(&f), "OscillatorMass");
     assert!(
@@ -578,7 +581,7 @@ fn unpacked_fmus_are_reused_only_for_the_same_archive() {
     );
     drop(f);
 
-    // The same FMU with one entry changed (a rebuild): its stamp differs.
+    // A rebuild of BouncingBall: one letter of the model description changed.
     let rebuilt = work.join("BouncingBall.fmu");
     {
         use std::io::{Read, Write};
@@ -595,30 +598,56 @@ fn unpacked_fmus_are_reused_only_for_the_same_archive() {
             let mut bytes = Vec::new();
             e.read_to_end(&mut bytes).unwrap();
             if n == "modelDescription.xml" {
-                bytes.extend_from_slice(b"\n<!-- rebuilt -->\n");
+                let text = String::from_utf8(bytes).unwrap();
+                assert!(text.contains("modelName=\"BouncingBall\""));
+                bytes = text
+                    .replace("modelName=\"BouncingBall\"", "modelName=\"BouncingBalk\"")
+                    .into_bytes();
             }
             out.start_file(n, opts).unwrap();
             out.write_all(&bytes).unwrap();
         }
         out.finish().unwrap();
     }
-    assert_ne!(
-        master::fmu::archive_stamp(&ball).unwrap(),
-        master::fmu::archive_stamp(&rebuilt).unwrap()
+    let (a, b) = (
+        archive_stamp(&ball).unwrap(),
+        archive_stamp(&rebuilt).unwrap(),
     );
+    assert_ne!(a, b);
+    assert_eq!(a.len(), b.len(), "the rebuild should differ in a CRC only");
+
+    // This process has loaded the old BouncingBall library from `dir`: refused.
     drop(Fmu::load_cached(&ball, &dir).unwrap());
-    std::fs::write(&marker, "x").unwrap();
-    drop(Fmu::load_cached(&rebuilt, &dir).unwrap());
+    let e = Fmu::load_cached(&rebuilt, &dir).unwrap_err().to_string();
     assert!(
-        !marker.exists(),
+        e.contains("stays loaded") && e.contains("BouncingBall.so"),
+        "{e}"
+    );
+
+    // The old build unpacked by an earlier process: replaced.
+    let dir2 = work.join("inst2");
+    extract_fmu(&ball, &dir2).unwrap();
+    std::fs::write(dir2.join(UNPACKED_STAMP), &a).unwrap();
+    let marker2 = dir2.join("marker");
+    std::fs::write(&marker2, "x").unwrap();
+    let f = Fmu::load_cached(&rebuilt, &dir2).unwrap();
+    assert_eq!(name(&f), "BouncingBalk");
+    assert!(
+        !marker2.exists(),
         "a rebuilt archive reused the old directory"
     );
-    let xml = std::fs::read_to_string(dir.join("modelDescription.xml")).unwrap();
-    assert!(xml.contains("rebuilt"));
+    drop(f);
 
     // No stamp (an interrupted unpacking): unpacked again.
-    std::fs::write(&marker, "x").unwrap();
-    std::fs::remove_file(dir.join(master::fmu::UNPACKED_STAMP)).unwrap();
-    drop(Fmu::load_cached(&rebuilt, &dir).unwrap());
-    assert!(!marker.exists(), "a directory without a stamp was reused");
+    std::fs::write(&marker2, "x").unwrap();
+    std::fs::remove_file(dir2.join(UNPACKED_STAMP)).unwrap();
+    drop(Fmu::load_cached(&rebuilt, &dir2).unwrap());
+    assert!(!marker2.exists(), "a directory without a stamp was reused");
+    // No unpacking directories left behind.
+    let left: Vec<_> = std::fs::read_dir(&work)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".unpacking-"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
 }
