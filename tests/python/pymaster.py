@@ -10,7 +10,10 @@ initialization
     `fmi2EnterInitializationMode`, the parameters (sorted by name, one `fmi2Set*` each), and
     only with `init_order`: its connected inputs (one batched `fmi2SetReal`/`Integer`/`Boolean`
     each, with the newest values of the instances initialised before it, else the inputs' start
-    values), `fmi2ExitInitializationMode`, its outputs read and passed on. Then one exchange in
+    values), `fmi2ExitInitializationMode`, its outputs read and passed on. With
+    `init_iterations = N` instead: no instance exits there; N passes (every instance in
+    declaration order sets its inputs and reads its outputs, then every connection is passed
+    on), then every instance sets its inputs, exits and reads, and all is passed on. Then one exchange in
     stepping order (set inputs, get outputs, pass on), then the inputs of every instance are
     set once more (declaration order), and the first row is recorded at `start`.
 macro step n (fixed policy: `t_n = start + n * size`, the last step ends at `stop_time`)
@@ -109,6 +112,7 @@ class Scenario:
         self.names = list(fmus)
         self.order = raw.get("order", order) or self.names
         self.init_order = raw.get("init_order", init_order)
+        self.init_iterations = int(raw.get("init_iterations", 0))
         self.connections = conns
         step = raw["step"]
         if step.get("policy", "fixed") != "fixed":
@@ -304,18 +308,35 @@ class PyMaster:
         start, stop_time, size = sc.start_time, sc.stop_time, sc.step_size
         seq = [self.index[n] for n in sc.init_order] if sc.init_order else list(range(len(nodes)))
         order = [self.index[n] for n in sc.order]
-        sequential = sc.init_order is not None
+        iterations = sc.init_iterations
+        sequential = sc.init_order is not None and iterations == 0
         for i in seq:
             f = nodes[i].fmu
             f.setupExperiment(tolerance=sc.tolerance, startTime=start, stopTime=stop_time)
             f.enterInitializationMode()
             for name, value in nodes[i].params:
                 nodes[i].set_param(name, value)
+            if iterations:
+                continue
             if sequential:
                 nodes[i].set_inputs()
             f.exitInitializationMode()
             if sequential:
                 nodes[i].get_outputs()
+                self._scatter(i)
+        if iterations:
+            # `init_iterations`: Jacobi passes in initialization mode, then every instance exits
+            for _ in range(iterations):
+                for n in nodes:
+                    n.set_inputs()
+                    n.get_outputs()
+                for i in range(len(nodes)):
+                    self._scatter(i)
+            for n in nodes:
+                n.set_inputs()
+                n.fmu.exitInitializationMode()
+                n.get_outputs()
+            for i in range(len(nodes)):
                 self._scatter(i)
         for i in order:
             nodes[i].set_inputs()

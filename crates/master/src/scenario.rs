@@ -189,6 +189,14 @@ pub struct Scenario {
     /// it is in initialization mode. `None`: all instances initialise with their start
     /// values, then one exchange in stepping order.
     pub init_order: Option<Vec<usize>>,
+    /// Iterated initialization (`init_iterations`, default 0 = off): every instance enters
+    /// initialization mode with its parameters (in `init_order` if given); then this many
+    /// passes, each setting every instance's connected inputs and reading its outputs, then
+    /// transferring every connection at once; then every instance exits initialization mode
+    /// with the inputs of the last pass. The instances thus start from a common fixed point
+    /// of their initial outputs when the passes converge; libcosim initialises this way,
+    /// with one pass per FMU. The sequential exchange of `init_order` is then not made.
+    pub init_iterations: u32,
     /// The FMU instances.
     pub fmus: Vec<FmuSpec>,
     /// The connections.
@@ -214,6 +222,7 @@ struct RawScenario {
     coupling: Option<Spanned<String>>,
     order: Option<Vec<Spanned<String>>>,
     init_order: Option<Vec<Spanned<String>>>,
+    init_iterations: Option<Spanned<i64>>,
     #[serde(default)]
     include: Vec<Spanned<String>>,
     #[serde(default)]
@@ -767,6 +776,21 @@ impl Scenario {
                 ),
             ));
         }
+        let init_iterations = match &raw.init_iterations {
+            None => 0,
+            Some(n) => u32::try_from(*n.get_ref())
+                .ok()
+                .filter(|&n| n <= 1000)
+                .ok_or_else(|| {
+                    scenario_err(
+                        lines.at(n.span(), "init_iterations"),
+                        format!(
+                            "init_iterations must be a whole number from 0 to 1000, got {}",
+                            n.get_ref()
+                        ),
+                    )
+                })?,
+        };
         if let Some(t) = &raw.tolerance {
             if t.get_ref().is_nan() || *t.get_ref() <= 0.0 {
                 return Err(scenario_err(
@@ -953,6 +977,7 @@ impl Scenario {
             coupling,
             order,
             init_order,
+            init_iterations,
             fmus,
             connections,
             step: StepSpec {
@@ -1091,7 +1116,25 @@ to = "spring.x"
         assert_eq!(s.step.policy, StepPolicy::Fixed);
         assert_eq!(s.step.min_size, 0.001);
         assert_eq!(s.order, vec![0]);
+        assert_eq!(s.init_iterations, 0);
         assert!(s.stop.is_none() && s.output.variables.is_empty() && s.output.interval.is_none());
+    }
+
+    #[test]
+    fn init_iterations_are_a_whole_number_up_to_1000() {
+        let base =
+            "stop_time = 1.0\nINIT\n[step]\nsize = 0.1\n[[fmu]]\nname = \"a\"\npath = \"a.fmu\"\n";
+        let s = parse(&base.replace("INIT", "init_iterations = 4")).unwrap();
+        assert_eq!(s.init_iterations, 4);
+        for bad in ["-1", "1001"] {
+            let e = err(&base.replace("INIT", &format!("init_iterations = {bad}")));
+            assert!(
+                e.contains("osc.toml:2 (init_iterations)") && e.contains(bad),
+                "{e}"
+            );
+        }
+        let e = err(&base.replace("INIT", "init_iterations = 2.5"));
+        assert!(e.contains("osc.toml:2"), "{e}");
     }
 
     #[test]

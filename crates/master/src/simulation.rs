@@ -1207,7 +1207,8 @@ impl Simulation {
             Some(o) => o.clone(),
             None => (0..self.nodes.len()).collect(),
         };
-        let sequential = self.scenario.init_order.is_some();
+        let iterations = self.scenario.init_iterations;
+        let sequential = self.scenario.init_order.is_some() && iterations == 0;
         for node in &mut self.nodes {
             node.restore_input_starts();
         }
@@ -1242,6 +1243,9 @@ impl Simulation {
                         other => other,
                     })?;
             }
+            if iterations > 0 {
+                continue; // exits below, after the passes
+            }
             if sequential {
                 // Inputs from instances not yet initialised still hold their start values.
                 self.set_inputs(i).map_err(|e| at(e, start))?;
@@ -1252,6 +1256,30 @@ impl Simulation {
                 .map_err(|e| at(e, start))?;
             if sequential {
                 self.get_outputs(i).map_err(|e| at(e, start))?;
+                self.scatter(i).map_err(|e| at(e, start))?;
+            }
+        }
+        if iterations > 0 {
+            // Passes in initialization mode, each a Jacobi exchange of the initial outputs.
+            let n = self.nodes.len();
+            for _ in 0..iterations {
+                for i in 0..n {
+                    self.set_inputs(i).map_err(|e| at(e, start))?;
+                    self.get_outputs(i).map_err(|e| at(e, start))?;
+                }
+                for i in 0..n {
+                    self.scatter(i).map_err(|e| at(e, start))?;
+                }
+            }
+            for i in 0..n {
+                self.set_inputs(i).map_err(|e| at(e, start))?;
+                self.nodes[i]
+                    .inst
+                    .exit_initialization_mode()
+                    .map_err(|e| at(e, start))?;
+                self.get_outputs(i).map_err(|e| at(e, start))?;
+            }
+            for i in 0..n {
                 self.scatter(i).map_err(|e| at(e, start))?;
             }
         }
@@ -1515,6 +1543,7 @@ impl Simulation {
         }
         s.push(format!("order {:?}", sc.order));
         s.push(format!("init_order {:?}", sc.init_order));
+        s.push(format!("init_iterations {}", sc.init_iterations));
         s.push(format!("coupling {}", sc.coupling.as_str()));
         s.push(format!(
             "step {} {} {}",
