@@ -96,11 +96,11 @@ pub fn memcheck(count: usize, seconds: f64) -> Result<(), String> {
                 String::from_utf8_lossy(&native.stderr)
             ));
         }
-        let (first, last) =
-            rss_pair(&text).ok_or_else(|| format!("fmu-soak printed no RSS figures: {text}"))?;
-        if last > first + RSS_SLACK_KIB {
+        let (first, half, last) =
+            rss_figures(&text).ok_or_else(|| format!("fmu-soak printed no RSS figures: {text}"))?;
+        if last > first + RSS_SLACK_KIB || last > half + RSS_SECOND_HALF_KIB {
             return Err(format!(
-                "memory grows with the instance count for {}: {text} (allowed: {RSS_SLACK_KIB} KiB of allocator slack)",
+                "memory grows with the instance count for {}: {text} (allowed: {RSS_SLACK_KIB} KiB of allocator slack, {RSS_SECOND_HALF_KIB} KiB over the second half of the runs)",
                 fmu.display()
             ));
         }
@@ -114,15 +114,24 @@ pub fn memcheck(count: usize, seconds: f64) -> Result<(), String> {
 /// runs (about 200 KiB for the Airframe, whether 100 or 3,000 runs follow).
 const RSS_SLACK_KIB: u64 = 1024;
 
-/// (RSS after the first run, after all runs) in KiB from the soak driver's line
-/// `…, RSS after first run A KiB, after all B KiB`.
-fn rss_pair(line: &str) -> Option<(u64, u64)> {
+/// Growth allowed over the second half of the native runs (KiB), when the allocator has
+/// settled: at the soak's 1,000 runs a leak of 256 bytes per instance exceeds it.
+const RSS_SECOND_HALF_KIB: u64 = 128;
+
+/// (RSS after the first run, after half the runs, after all runs) in KiB from the soak
+/// driver's line `…, RSS after first run A KiB, after half B KiB, after all C KiB`.
+fn rss_figures(line: &str) -> Option<(u64, u64, u64)> {
     let after = |key: &str| -> Option<u64> {
         let rest = &line[line.find(key)? + key.len()..];
         rest.split_whitespace().next()?.parse().ok()
     };
+    let f = (
+        after("after first run ")?,
+        after("after half ")?,
+        after("after all ")?,
+    );
     // The driver prints 0 when it cannot read /proc/self/status: no figure, not a pass.
-    Some((after("after first run ")?, after("after all ")?)).filter(|&(a, b)| a > 0 && b > 0)
+    (f.0 > 0 && f.1 > 0 && f.2 > 0).then_some(f)
 }
 
 /// Long run: the gate-to-gate `city-pair` mission `n` times back to back in this process, on
@@ -194,11 +203,12 @@ pub fn missions(n: usize) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     #[test]
-    fn rss_pair_reads_the_driver_line() {
-        let l = "target/fmu/Gain.fmu: 1000 runs of 10 s, RSS after first run 2840 KiB, after all 2904 KiB";
-        assert_eq!(super::rss_pair(l), Some((2840, 2904)));
-        assert_eq!(super::rss_pair("no figures"), None);
-        let unread = "x.fmu: 3 runs of 2 s, RSS after first run 0 KiB, after all 0 KiB";
-        assert_eq!(super::rss_pair(unread), None);
+    fn rss_figures_read_the_driver_line() {
+        let l = "target/fmu/Gain.fmu: 1000 runs of 10 s, RSS after first run 2840 KiB, after half 2900 KiB, after all 2904 KiB";
+        assert_eq!(super::rss_figures(l), Some((2840, 2900, 2904)));
+        assert_eq!(super::rss_figures("no figures"), None);
+        let unread =
+            "x.fmu: 3 runs of 2 s, RSS after first run 0 KiB, after half 0 KiB, after all 0 KiB";
+        assert_eq!(super::rss_figures(unread), None);
     }
 }

@@ -123,6 +123,29 @@ impl FmuSpec {
     }
 }
 
+/// Where an FMU path `written` in a file of directory `dir` is looked for, in order: as
+/// written if absolute; else beside the file, then for a path starting with `target/` under
+/// the relocated Cargo target directory `target_dir` (before the workspace's own `target/`,
+/// which then holds stale products if any), then under the workspace root.
+fn fmu_candidates(
+    written: &Path,
+    dir: &Path,
+    target_dir: Option<&Path>,
+    workspace: Option<&Path>,
+) -> Vec<PathBuf> {
+    if written.is_absolute() {
+        return vec![written.to_path_buf()];
+    }
+    let mut candidates = vec![dir.join(written)];
+    if let (Ok(rest), Some(target)) = (written.strip_prefix("target"), target_dir) {
+        candidates.push(target.join(rest));
+    }
+    if let Some(ws) = workspace {
+        candidates.push(ws.join(written));
+    }
+    candidates
+}
+
 /// One `[[connection]]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConnectionSpec {
@@ -649,23 +672,9 @@ impl Scenario {
             };
             let pdir = &srcs[*psrc].1;
             let written = PathBuf::from(path.get_ref());
-            let mut candidates = Vec::new();
-            if written.is_absolute() {
-                candidates.push(written.clone());
-            } else {
-                candidates.push(pdir.join(&written));
-                // Build products: `target/...` under a relocated Cargo target directory comes
-                // before the workspace's own `target/`, which then holds stale products if any.
-                if let (Ok(rest), Some(target)) = (
-                    written.strip_prefix("target"),
-                    std::env::var_os("CARGO_TARGET_DIR"),
-                ) {
-                    candidates.push(PathBuf::from(target).join(rest));
-                }
-                if let Some(ws) = &workspace {
-                    candidates.push(ws.join(&written));
-                }
-            }
+            let target_dir = std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from);
+            let candidates =
+                fmu_candidates(&written, pdir, target_dir.as_deref(), workspace.as_deref());
             let mut parameters = Vec::new();
             for (key, (vsrc, vi, value)) in f.parameters {
                 let location = srcs[vsrc]
@@ -1118,6 +1127,34 @@ to = "spring.x"
         assert_eq!(s.order, vec![0]);
         assert_eq!(s.init_iterations, 0);
         assert!(s.stop.is_none() && s.output.variables.is_empty() && s.output.interval.is_none());
+    }
+
+    #[test]
+    fn fmu_paths_prefer_the_relocated_target_directory() {
+        let (dir, ws) = (Path::new("/ws/scenarios"), Path::new("/ws"));
+        let tgt = Path::new("/tmp/tgt");
+        let c = fmu_candidates(Path::new("target/fmu/A.fmu"), dir, Some(tgt), Some(ws));
+        assert_eq!(
+            c,
+            [
+                PathBuf::from("/ws/scenarios/target/fmu/A.fmu"),
+                PathBuf::from("/tmp/tgt/fmu/A.fmu"),
+                PathBuf::from("/ws/target/fmu/A.fmu"),
+            ]
+        );
+        // Not a build product: no target directory candidate.
+        let c = fmu_candidates(Path::new("fmus/A.fmu"), dir, Some(tgt), Some(ws));
+        assert_eq!(
+            c,
+            [
+                PathBuf::from("/ws/scenarios/fmus/A.fmu"),
+                PathBuf::from("/ws/fmus/A.fmu"),
+            ]
+        );
+        let c = fmu_candidates(Path::new("/abs/A.fmu"), dir, Some(tgt), Some(ws));
+        assert_eq!(c, [PathBuf::from("/abs/A.fmu")]);
+        let c = fmu_candidates(Path::new("target/fmu/A.fmu"), dir, None, None);
+        assert_eq!(c, [PathBuf::from("/ws/scenarios/target/fmu/A.fmu")]);
     }
 
     #[test]

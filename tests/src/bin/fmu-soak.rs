@@ -45,6 +45,7 @@ fn main() -> ExitCode {
         .unwrap_or(0.01);
     let n = (seconds / step).round() as usize;
     let mut rss_after_first = 0;
+    let mut rss_at_half = 0;
     for i in 0..count {
         let r = (|| -> Result<(), String> {
             let mut inst = fmu
@@ -81,9 +82,12 @@ fn main() -> ExitCode {
         if i == 0 {
             rss_after_first = rss_kib();
         }
+        if i + 1 == count.div_ceil(2) {
+            rss_at_half = rss_kib();
+        }
     }
     println!(
-        "{}: {count} runs of {seconds} s, RSS after first run {rss_after_first} KiB, after all {} KiB",
+        "{}: {count} runs of {seconds} s, RSS after first run {rss_after_first} KiB, after half {rss_at_half} KiB, after all {} KiB",
         args[0],
         rss_kib()
     );
