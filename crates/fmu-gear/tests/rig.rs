@@ -600,6 +600,21 @@ fn steering_step_gives_kinematic_turn_radius() {
     assert!(err.abs() < 0.05);
 }
 
+/// The checks both step studies run at communication step `h`: static settle, 3 m/s drop,
+/// maximum braking from 100 kt on a dry and an icy runway, parked creep (m per minute).
+fn study_row(h: f64) -> (Static, Drop, Stop, Stop, f64) {
+    let s = static_settle(h);
+    let d = drop_test(h, 3.0);
+    let dry = max_braking(h, RunwayCondition::dry(), AntiSkid::FullyModulating);
+    let ice = max_braking(
+        h,
+        RunwayCondition::new(Surface::Ice, 0.0),
+        AntiSkid::FullyModulating,
+    );
+    let (creep, _) = parked_creep(h, IDLE);
+    (s, d, dry, ice, creep)
+}
+
 #[test]
 fn step_size_study() {
     println!(
@@ -607,15 +622,7 @@ fn step_size_study() {
     );
     let mut rows = Vec::new();
     for h in [0.005, 0.01, 0.02] {
-        let s = static_settle(h);
-        let d = drop_test(h, 3.0);
-        let dry = max_braking(h, RunwayCondition::dry(), AntiSkid::FullyModulating);
-        let ice = max_braking(
-            h,
-            RunwayCondition::new(Surface::Ice, 0.0),
-            AntiSkid::FullyModulating,
-        );
-        let (creep, _) = parked_creep(h, IDLE);
+        let (s, d, dry, ice, creep) = study_row(h);
         println!(
             "H = {:>2.0} ms: {:+.4} | {:.3} | {:.1} | {:.4} | {:.1} | {:.1} | {:.1e} | lift-off {}",
             h * 1e3,
@@ -653,18 +660,7 @@ fn substep_study() {
     );
     let mut rows = Vec::new();
     for substep in [0.000125, 0.0005, 0.001, 0.002] {
-        let row = with_substep(substep, || {
-            let s = static_settle(h);
-            let d = drop_test(h, 3.0);
-            let dry = max_braking(h, RunwayCondition::dry(), AntiSkid::FullyModulating);
-            let ice = max_braking(
-                h,
-                RunwayCondition::new(Surface::Ice, 0.0),
-                AntiSkid::FullyModulating,
-            );
-            let (creep, _) = parked_creep(h, IDLE);
-            (s, d, dry, ice, creep)
-        });
+        let row = with_substep(substep, || study_row(h));
         let (s, d, dry, ice, creep) = &row;
         println!(
             "{:>5.3} ms: {:+.4} | {:.2} | {:.4} | {:.3} | {:.2} | {:.2} | {:.1e} | lift-off {}",

@@ -409,14 +409,7 @@ fn unique_suffix() -> String {
 
 /// Extracts a `.fmu` archive into `dir` (created if needed).
 pub fn extract_fmu(fmu: &Path, dir: &Path) -> Result<(), Error> {
-    if !fmu.is_file() {
-        return Err(Error::MissingFile {
-            what: "FMU".into(),
-            path: fmu.to_path_buf(),
-            tried: vec![fmu.to_path_buf()],
-            location: None,
-        });
-    }
+    require_file(fmu)?;
     let file = std::fs::File::open(fmu).map_err(io_err(fmu))?;
     let mut archive = zip::ZipArchive::new(file).map_err(|e| Error::InvalidFmu {
         path: fmu.to_path_buf(),
@@ -462,6 +455,19 @@ pub fn archive_stamp(fmu: &Path) -> Result<String, Error> {
         stamp.push_str(&format!("{} {} {:08x}\n", e.name(), e.size(), e.crc32()));
     }
     Ok(stamp)
+}
+
+/// [`Error::MissingFile`] unless `fmu` is a file.
+fn require_file(fmu: &Path) -> Result<(), Error> {
+    if fmu.is_file() {
+        return Ok(());
+    }
+    Err(Error::MissingFile {
+        what: "FMU".into(),
+        path: fmu.to_path_buf(),
+        tried: vec![fmu.to_path_buf()],
+        location: None,
+    })
 }
 
 /// Reads and parses `modelDescription.xml` directly from a `.fmu` archive, without extracting.
@@ -534,14 +540,7 @@ impl Fmu {
     /// with the old code.
     pub fn load_cached(path: impl AsRef<Path>, dir: impl AsRef<Path>) -> Result<Fmu, Error> {
         let (path, dir) = (path.as_ref(), dir.as_ref());
-        if !path.is_file() {
-            return Err(Error::MissingFile {
-                what: "FMU".into(),
-                path: path.to_path_buf(),
-                tried: vec![path.to_path_buf()],
-                location: None,
-            });
-        }
+        require_file(path)?;
         let stamp = archive_stamp(path)?;
         let stamp_path = dir.join(UNPACKED_STAMP);
         let abs = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
