@@ -568,9 +568,13 @@ impl Fmu {
                 name.unwrap_or_default(),
                 unique_suffix()
             ));
-            extract_fmu(path, &tmp)?;
             let tmp_stamp = tmp.join(UNPACKED_STAMP);
-            std::fs::write(&tmp_stamp, &stamp).map_err(io_err(&tmp_stamp))?;
+            let unpacked = extract_fmu(path, &tmp)
+                .and_then(|()| std::fs::write(&tmp_stamp, &stamp).map_err(io_err(&tmp_stamp)));
+            if let Err(e) = unpacked {
+                let _ = std::fs::remove_dir_all(&tmp);
+                return Err(e);
+            }
             if dir.exists() {
                 // The stamp first: should the removal stop half-way, no stamp is left.
                 let _ = std::fs::remove_file(&stamp_path);
