@@ -108,16 +108,22 @@ fn doublet_at_20_ms_matches_1_ms_reference() {
     // reproduced to about 0.1 % of its size at 20 ms (asserted: 0.3 %). The error is
     // first order in the step (×4.7 from 5 ms): it comes from what is held over a
     // step (the α̇ estimate, N1), not from RK4's fourth-order truncation.
+    assert_doublet_within(e20, size, 3e-3, 0.01, 1e-3);
+}
+
+/// α, q and θ errors `e` within `frac` of the response `size`, height within `h` m, TAS within
+/// `tas` m/s.
+fn assert_doublet_within(e: [f64; 5], size: [f64; 5], frac: f64, h: f64, tas: f64) {
     for i in 0..3 {
         assert!(
-            e20[i] < 3e-3 * size[i],
+            e[i] < frac * size[i],
             "channel {i}: {} vs {}",
-            e20[i],
+            e[i],
             size[i]
         );
     }
-    assert!(e20[3] < 0.01, "height {} m", e20[3]);
-    assert!(e20[4] < 1e-3, "TAS {} m/s", e20[4]);
+    assert!(e[3] < h, "height {} m", e[3]);
+    assert!(e[4] < tas, "TAS {} m/s", e[4]);
 }
 
 #[test]
@@ -153,17 +159,7 @@ fn a_50_ms_step_matches_1_ms_reference() {
         let e = worst(&at_50, &reference);
         show(&format!("{label}, 50 ms vs 1 ms"), e);
         if amp != 0.0 {
-            let size = excursion(&reference);
-            for i in 0..3 {
-                assert!(
-                    e[i] < 1e-2 * size[i],
-                    "channel {i}: {} vs {}",
-                    e[i],
-                    size[i]
-                );
-            }
-            assert!(e[3] < 0.02, "height {} m", e[3]);
-            assert!(e[4] < 2e-3, "TAS {} m/s", e[4]);
+            assert_doublet_within(e, excursion(&reference), 1e-2, 0.02, 2e-3);
         } else {
             assert!(e[2] < 1e-4f64.to_radians(), "theta {}", e[2]);
             assert!(e[3] < 1e-2, "height {} m", e[3]);
