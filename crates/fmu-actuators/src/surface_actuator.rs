@@ -12,7 +12,8 @@
 //!   advanced with its exact transition matrix (computed once per step size and
 //!   cached); the rate limit is applied after each step, which is accurate for
 //!   the sub-steps of [`SurfaceActuator::advance`] (≤ [`SECOND_ORDER_MAX_SUBSTEP`]
-//!   = 1 ms ≪ 1/ω_n).
+//!   = 1 ms ≪ 1/ω_n). A step that provably reaches neither the rate limit nor
+//!   a position limit is taken whole (see [`SurfaceActuator::advance`]).
 #![forbid(unsafe_code)]
 
 /// Largest sub-step of a second-order filter in [`SurfaceActuator::advance`], s.
@@ -57,10 +58,15 @@ pub struct SurfaceActuator {
     x: f64,
     /// Rate, rad/s.
     v: f64,
-    /// Step size the cached transition matrix belongs to (cache, not state).
-    cache_h: f64,
-    /// Cached transition matrix of the second-order linear part (row-major).
-    phi: [f64; 4],
+    /// Step sizes the two cached transition matrices belong to (cache, not
+    /// state): the sub-step and the whole communication step.
+    cache_h: [f64; 2],
+    /// Cached transition matrices of the second-order linear part (row-major).
+    phi: [[f64; 4]; 2],
+    /// Step size the cached first-order decay belongs to (cache, not state).
+    decay_h: f64,
+    /// Cached first-order decay e^(−h/τ) for `decay_h`.
+    decay: f64,
 }
 snapshot::impl_snapshot!(SurfaceActuator { x, v });
 
@@ -71,8 +77,10 @@ impl SurfaceActuator {
             params,
             x: x0.clamp(params.min, params.max),
             v: 0.0,
-            cache_h: f64::NAN,
-            phi: [1.0, 0.0, 0.0, 1.0],
+            cache_h: [f64::NAN; 2],
+            phi: [[1.0, 0.0, 0.0, 1.0]; 2],
+            decay_h: f64::NAN,
+            decay: 1.0,
         }
     }
 
@@ -111,10 +119,24 @@ impl SurfaceActuator {
     ///   25 rad/s, ≈ 1e-6 rad for a rate-limited step), far inside the
     ///   verification tolerances (rate within 1 %, small step 1e-6 of travel:
     ///   linear, hence exact).
+    ///
+    ///   The sub-steps are skipped when no limit can engage over `dt`: the
+    ///   energy E = ẋ² + ω_n²·(x − c)² of the held-command motion obeys
+    ///   Ė = −4ζω_n·ẋ² ≤ 0, so |ẋ| ≤ √E and |x − c| ≤ √E/ω_n throughout the
+    ///   step. If √E ≤ R and c ± √E/ω_n lies inside [min, max], the linear
+    ///   solution is the whole answer and one exact step of `dt` gives it (the
+    ///   sub-steps would differ only by rounding). This is the usual case in
+    ///   cruise, where the aileron moves slowly.
     pub fn advance(&mut self, cmd: f64, dt: f64) {
         match self.params.order {
             FilterOrder::First { .. } => self.step(cmd, dt),
-            FilterOrder::Second { .. } => {
+            FilterOrder::Second {
+                natural_frequency, ..
+            } => {
+                if self.stays_linear(cmd, natural_frequency) {
+                    self.step(cmd, dt);
+                    return;
+                }
                 let n = ((dt / SECOND_ORDER_MAX_SUBSTEP) * (1.0 - 1e-12))
                     .ceil()
                     .max(1.0);
@@ -126,13 +148,47 @@ impl SurfaceActuator {
         }
     }
 
+    /// True when a second-order motion towards the held `cmd` can reach neither
+    /// the rate limit nor a position limit (energy bound of [`Self::advance`]).
+    fn stays_linear(&self, cmd: f64, w: f64) -> bool {
+        let p = &self.params;
+        let c = cmd.clamp(p.min, p.max);
+        let z = self.x - c;
+        let e = (self.v * self.v + w * w * z * z).sqrt();
+        let reach = e / w;
+        e <= p.rate_limit && c - reach >= p.min && c + reach <= p.max
+    }
+
+    /// The cached transition matrix for `h`, computed on a miss into the slot
+    /// not used last (one slot serves the sub-step, the other the whole step).
+    fn transition(&mut self, w: f64, zeta: f64, h: f64) -> [f64; 4] {
+        let bits = h.to_bits();
+        if let Some(i) = self.cache_h.iter().position(|c| c.to_bits() == bits) {
+            if i == 1 {
+                self.cache_h.swap(0, 1);
+                self.phi.swap(0, 1);
+            }
+        } else {
+            self.cache_h[1] = self.cache_h[0];
+            self.phi[1] = self.phi[0];
+            self.cache_h[0] = h;
+            self.phi[0] = second_order_transition(w, zeta, h);
+        }
+        self.phi[0]
+    }
+
     /// Advance by `h` seconds with the command `cmd` (rad) held over the step.
     pub fn step(&mut self, cmd: f64, h: f64) {
         let p = self.params;
         let c = cmd.clamp(p.min, p.max);
         match p.order {
             FilterOrder::First { time_constant } => {
-                let (x, v) = first_order_exact(self.x, c, time_constant, p.rate_limit, h);
+                if self.decay_h.to_bits() != h.to_bits() {
+                    self.decay = (-h / time_constant).exp();
+                    self.decay_h = h;
+                }
+                let (x, v) =
+                    first_order_with(self.x, c, time_constant, p.rate_limit, h, self.decay);
                 self.x = x;
                 self.v = v;
             }
@@ -140,14 +196,11 @@ impl SurfaceActuator {
                 natural_frequency,
                 damping,
             } => {
-                if self.cache_h.to_bits() != h.to_bits() {
-                    self.phi = second_order_transition(natural_frequency, damping, h);
-                    self.cache_h = h;
-                }
+                let phi = self.transition(natural_frequency, damping, h);
                 let z = self.x - c;
                 let v0 = self.v;
-                let mut z1 = self.phi[0] * z + self.phi[1] * v0;
-                let mut v1 = self.phi[2] * z + self.phi[3] * v0;
+                let mut z1 = phi[0] * z + phi[1] * v0;
+                let mut v1 = phi[2] * z + phi[3] * v0;
                 if v1.abs() > p.rate_limit {
                     // Rate-limited: move at the limit (trapezoidal position update).
                     v1 = v1.clamp(-p.rate_limit, p.rate_limit);
@@ -170,22 +223,25 @@ impl SurfaceActuator {
 /// Exact solution of ẋ = sat_R((c − x)/τ) over `h` for constant `c`.
 /// Returns the position and the rate at the end of the step.
 pub fn first_order_exact(x: f64, c: f64, tau: f64, rate: f64, h: f64) -> (f64, f64) {
-    let mut e = c - x;
-    let mut x = x;
-    let mut t = h;
+    first_order_with(x, c, tau, rate, h, (-h / tau).exp())
+}
+
+/// [`first_order_exact`] with the whole step's decay `decay_h` = e^(−h/τ) given
+/// (cached by the caller): it serves a step without a rate-limited segment.
+fn first_order_with(x: f64, c: f64, tau: f64, rate: f64, h: f64, decay_h: f64) -> (f64, f64) {
+    let e = c - x;
     let band = rate * tau;
     if e.abs() > band {
+        // Rate-limited until the error has shrunk to the band R·τ, then the tail.
         let s = e.signum();
         let t_sat = (e.abs() - band) / rate;
-        if t <= t_sat {
-            return (x + s * rate * t, s * rate);
+        if h <= t_sat {
+            return (x + s * rate * h, s * rate);
         }
-        x += s * rate * t_sat;
-        t -= t_sat;
-        e = s * band;
+        let e1 = s * band * (-(h - t_sat) / tau).exp();
+        return (c - e1, e1 / tau);
     }
-    let _ = x;
-    let e1 = e * (-t / tau).exp();
+    let e1 = e * decay_h;
     (c - e1, e1 / tau)
 }
 
@@ -386,5 +442,79 @@ pub(crate) mod tests {
             "the limit is reached: {max_rate}"
         );
         assert!((a.position() + 0.2).abs() < 1e-9);
+    }
+
+    /// `advance` takes a whole step only where the energy bound holds, and there the
+    /// 1 µs sub-stepped path reaches no limit and ends at the same state; elsewhere it
+    /// sub-steps as before (a rate-limited case is bit-identical to 1 ms steps).
+    #[test]
+    fn second_order_whole_step_only_where_no_limit_can_engage() {
+        let (w, zeta) = (25.0, 0.8);
+        let p = FilterParams {
+            order: FilterOrder::Second {
+                natural_frequency: w,
+                damping: zeta,
+            },
+            rate_limit: 1.0,
+            min: -0.436,
+            max: 0.262,
+        };
+        let dt = 0.05;
+        let mut whole = 0;
+        for &x0 in &[-0.43, -0.1, 0.0, 0.05, 0.25] {
+            for &v0 in &[-1.0, -0.3, 0.0, 0.2, 0.9] {
+                for &cmd in &[-0.5, -0.05, 0.0, 0.01, 0.2, 0.3] {
+                    let mut a = SurfaceActuator::new(p, x0);
+                    a.v = v0;
+                    let linear = a.stays_linear(cmd, w);
+                    let mut fine = a.clone();
+                    let mut max_rate: f64 = 0.0;
+                    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                    for _ in 0..50_000 {
+                        fine.step(cmd, 1e-6);
+                        max_rate = max_rate.max(fine.rate().abs());
+                        lo = lo.min(fine.position());
+                        hi = hi.max(fine.position());
+                    }
+                    let mut sub = a.clone();
+                    for _ in 0..50 {
+                        sub.step(cmd, 1e-3);
+                    }
+                    a.advance(cmd, dt);
+                    if linear {
+                        whole += 1;
+                        assert!(max_rate < p.rate_limit, "{x0} {v0} {cmd}: rate {max_rate}");
+                        assert!(lo > p.min && hi < p.max, "{x0} {v0} {cmd}: {lo}..{hi}");
+                        assert!((a.position() - fine.position()).abs() < 1e-12);
+                        assert!((a.rate() - fine.rate()).abs() < 1e-10);
+                    } else {
+                        assert_eq!(a.position().to_bits(), sub.position().to_bits());
+                        assert_eq!(a.rate().to_bits(), sub.rate().to_bits());
+                    }
+                }
+            }
+        }
+        assert!(whole >= 10, "the shortcut is exercised: {whole} cases");
+    }
+
+    /// The cached first-order decay gives the same numbers as the closed form,
+    /// whatever sequence of step sizes it sees.
+    #[test]
+    fn first_order_cached_decay_is_the_closed_form() {
+        let p = first(0.06, 0.7);
+        let mut a = SurfaceActuator::new(p, 0.0);
+        let (mut x, mut v) = (0.0, 0.0);
+        for (k, h) in [0.01, 0.05, 0.01, 0.01, 0.05, 0.003]
+            .iter()
+            .cycle()
+            .take(60)
+            .enumerate()
+        {
+            let cmd = if k % 20 < 10 { 0.02 } else { -0.3 };
+            a.step(cmd, *h);
+            (x, v) = first_order_exact(x, cmd, 0.06, 0.7, *h);
+            assert_eq!(a.position().to_bits(), x.to_bits(), "step {k}");
+            assert_eq!(a.rate().to_bits(), v.to_bits(), "step {k}");
+        }
     }
 }

@@ -28,7 +28,7 @@ use crate::math::{Dcm, V3, add, cross, dot, euler_rates, scale, sub};
 use crate::runway_condition::RunwayCondition;
 use crate::steering::Steering;
 use crate::strut::{StrutState, TyreLoad};
-use crate::tyre::{PatchInput, Wheel};
+use crate::tyre::{LongitudinalCurve, PatchInput, Wheel};
 use snapshot::impl_snapshot;
 
 /// Number of legs.
@@ -316,6 +316,7 @@ impl GearSet {
         let mut pos = kin.pos;
         let commands = [0.0, inputs.brake_left, inputs.brake_right];
         let mut legs_out = self.out.legs;
+        let curve = LongitudinalCurve::new(self.runway.shape());
         for _ in 0..n {
             // Extrapolate the airframe over the sub-step (end-of-sub-step values).
             let er = euler_rates(euler, kin.rates);
@@ -324,7 +325,12 @@ impl GearSet {
             pos = add(pos, scale(c.to_runway(kin.vel), h));
             for i in 0..LEGS {
                 let d = self.data.legs[i];
-                legs_out[i] = self.step_leg(i, &d, inputs, commands[i], &c, pos, h);
+                legs_out[i] = self.step_leg(i, &d, inputs, commands[i], &c, pos, h, &curve);
+            }
+        }
+        if inputs.gear_down {
+            for (i, lo) in legs_out.iter_mut().enumerate() {
+                lo.strut_force = self.legs[i].strut.refresh_force(&self.data.legs[i].strut);
             }
         }
         // Totals at the CG.
@@ -384,6 +390,7 @@ impl GearSet {
         c: &Dcm,
         pos: V3,
         h: f64,
+        curve: &LongitudinalCurve,
     ) -> LegOutputs {
         let kin = &inputs.kin;
         let cm = self.data.common;
@@ -447,7 +454,7 @@ impl GearSet {
                 f_z: fz,
                 deflection: defl,
                 mu_max,
-                shape: runway.shape(),
+                curve: *curve,
                 mu_roll: runway.rolling_resistance(),
                 brake_torque,
                 drag: if fz > 0.0 { drag } else { 0.0 },
@@ -462,7 +469,7 @@ impl GearSet {
             force: c.to_body(f_r),
             strut_deflection: leg.strut.s,
             strut_rate: leg.strut.v,
-            strut_force: leg.strut.force,
+            strut_force: 0.0, // evaluated once after the sub-steps (`StrutState::refresh_force`)
             tyre_deflection: defl,
             normal_force: fz,
             wheel_speed: leg.wheel.omega,

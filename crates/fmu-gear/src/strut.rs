@@ -190,7 +190,8 @@ pub struct StrutState {
     pub s: f64,
     /// Stroke rate ṡ (m/s), positive compressing.
     pub v: f64,
-    /// Last strut force (N).
+    /// Strut force (N) at the end of the last communication step (refreshed by
+    /// [`StrutState::refresh_force`] once per step, not per sub-step: it is an output only).
     pub force: f64,
 }
 
@@ -249,8 +250,13 @@ impl StrutState {
         let dv = h * (a + h * js * self.v) / (1.0 - h * jv - h * h * js);
         self.v += dv;
         self.s += h * self.v;
-        self.force = p.force(self.s, self.v).force;
         tyre.eval(self.s, self.v)
+    }
+
+    /// Evaluate the strut force at the current stroke and rate into `force`.
+    pub fn refresh_force(&mut self, p: &StrutParams) -> f64 {
+        self.force = p.force(self.s, self.v).force;
+        self.force
     }
 }
 
@@ -295,7 +301,8 @@ mod tests {
         for _ in 0..20000 {
             ft = st.step(&p, &t, 5e-4).2;
         }
-        assert!((ft - st.force).abs() < 1.0, "{ft} vs {}", st.force);
+        let fs = st.refresh_force(&p);
+        assert!((ft - fs).abs() < 1.0, "{ft} vs {fs}");
         assert!(st.s > 0.3 && st.s < 0.4);
     }
 }

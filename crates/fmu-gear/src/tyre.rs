@@ -115,6 +115,45 @@ impl LongitudinalShape {
         let a = s.abs().min(1.0);
         ((self.c1 * self.c2 * (-self.c2 * a).exp() - self.c3) / peak).max(0.0)
     }
+
+    /// ([`LongitudinalShape::norm`], [`LongitudinalShape::dnorm`]) at `s` from one `exp`.
+    #[inline]
+    fn norm_and_slope_by(&self, s: f64, peak: f64) -> (f64, f64) {
+        let a = s.abs().min(1.0);
+        let e = (-self.c2 * a).exp();
+        let raw = self.c1 * (1.0 - e) - self.c3 * a;
+        (
+            (raw / peak).copysign(s),
+            ((self.c1 * self.c2 * e - self.c3) / peak).max(0.0),
+        )
+    }
+}
+
+/// A [`LongitudinalShape`] with its peak point and initial slope evaluated once (a `ln` and
+/// two `exp`), for the wheel's sub-steps: the gear set builds it once per communication step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LongitudinalCurve {
+    /// The shape.
+    pub shape: LongitudinalShape,
+    /// Slip ratio of the peak.
+    s_peak: f64,
+    /// Raw curve value at the peak (the normalisation).
+    peak: f64,
+    /// Normalised slope at zero slip.
+    slope0: f64,
+}
+
+impl LongitudinalCurve {
+    /// Evaluate the peak and the initial slope of `shape`.
+    pub fn new(shape: LongitudinalShape) -> Self {
+        let (s_peak, peak) = shape.peak_point();
+        Self {
+            shape,
+            s_peak,
+            peak,
+            slope0: shape.dnorm_by(0.0, peak),
+        }
+    }
 }
 
 /// JSBSim/Pacejka side-force coefficient μ_y(α) = D sin(C atan(Bα − E(Bα − atan Bα))), α in degrees,
@@ -177,8 +216,8 @@ pub struct PatchInput {
     pub deflection: f64,
     /// Maximum friction coefficient.
     pub mu_max: f64,
-    /// Curve shape.
-    pub shape: LongitudinalShape,
+    /// Curve shape, with its peak evaluated.
+    pub curve: LongitudinalCurve,
     /// Rolling-resistance coefficient.
     pub mu_roll: f64,
     /// Brake torque available for the leg (N·m, ≥ 0).
@@ -287,13 +326,18 @@ impl Wheel {
         let sx = p.relaxation_x;
         let lam = speed / sx;
         let x0 = self.x;
-        // The curve's peak (a `ln` and an `exp`) once per step, not per evaluation.
-        let (s_peak, peak) = inp.shape.peak_point();
-        let curve = |x: f64| fz * mux * inp.shape.norm_by(x / sx, peak);
-        let k = fz * mux * inp.shape.dnorm_by(x0 / sx, peak) / sx;
-        let kx0 = fz * mux * inp.shape.dnorm_by(0.0, peak) / sx;
+        let LongitudinalCurve {
+            shape,
+            s_peak,
+            peak,
+            slope0,
+        } = inp.curve;
+        let curve = |x: f64| fz * mux * shape.norm_by(x / sx, peak);
+        let (n0, slope) = shape.norm_and_slope_by(x0 / sx, peak);
+        let k = fz * mux * slope / sx;
+        let kx0 = fz * mux * slope0 / sx;
         let cx = 2.0 * zeta * (kx0 * m_sup).sqrt();
-        let f0 = curve(x0);
+        let f0 = fz * mux * n0;
         let w0 = self.omega;
         let d1 = 1.0 + h * lam + (h * h * re * re * k + h * re * re * cx) / inertia;
         let dx_free = |t: f64| {
@@ -364,7 +408,7 @@ mod tests {
             f_z: 300e3,
             deflection: 0.05,
             mu_max: 0.7,
-            shape: LongitudinalShape::DRY,
+            curve: LongitudinalCurve::new(LongitudinalShape::DRY),
             mu_roll: 0.02,
             brake_torque: brake,
             drag: 0.0,
