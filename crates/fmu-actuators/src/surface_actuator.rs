@@ -503,7 +503,7 @@ pub(crate) mod tests {
     fn first_order_cached_decay_is_the_closed_form() {
         let p = first(0.06, 0.7);
         let mut a = SurfaceActuator::new(p, 0.0);
-        let (mut x, mut v) = (0.0, 0.0);
+        let mut x = 0.0;
         for (k, h) in [0.01, 0.05, 0.01, 0.01, 0.05, 0.003]
             .iter()
             .cycle()
@@ -512,7 +512,8 @@ pub(crate) mod tests {
         {
             let cmd = if k % 20 < 10 { 0.02 } else { -0.3 };
             a.step(cmd, *h);
-            (x, v) = first_order_exact(x, cmd, 0.06, 0.7, *h);
+            let (x1, v) = first_order_exact(x, cmd, 0.06, 0.7, *h);
+            x = x1;
             assert_eq!(a.position().to_bits(), x.to_bits(), "step {k}");
             assert_eq!(a.rate().to_bits(), v.to_bits(), "step {k}");
         }
