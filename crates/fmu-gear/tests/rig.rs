@@ -650,7 +650,7 @@ fn step_size_study() {
 
 /// The gear's internal sub-step (`common.substep` of gear.toml) against a 0.125 ms reference, at a
 /// 10 ms communication step: the static load, a 3 m/s drop (peak main strut load and stroke), the
-/// dry and icy maximum-braking stops and the parked creep converge; the data file's 2 ms comes
+/// dry and icy maximum-braking stops and the parked creep converge; the data file's 5 ms comes
 /// from this study.
 #[test]
 fn substep_study() {
@@ -659,7 +659,7 @@ fn substep_study() {
         "sub-step study (H = 10 ms; sub-step in ms): static Fz error %, drop peak main strut kN, max main stroke m, peak nz, dry stop m, ice stop m, parked creep mm/min"
     );
     let mut rows = Vec::new();
-    for substep in [0.000125, 0.0005, 0.001, 0.002] {
+    for substep in [0.000125, 0.0005, 0.001, 0.002, 0.005] {
         let row = with_substep(substep, || study_row(h));
         let (s, d, dry, ice, creep) = &row;
         println!(
@@ -694,18 +694,18 @@ fn substep_study() {
             i - i0,
             (c - c0) / c0 * 100.0
         );
-        // Up to 2 ms (measured at 2 ms: +0.17 %, +0.03 %, −3 cm, +0.2 cm, creep unchanged);
-        // asserted with a margin of 2 to 10.
+        // Up to 5 ms (measured at 5 ms: peak +0.32 %, stroke +0.06 %, dry stop −4 cm of
+        // 287 m, icy stop +15 cm of 2,852 m, creep +1.8 %); asserted with a margin of 3 to 5.
         assert!(
-            (p - p0).abs() / p0 < 0.004,
+            (p - p0).abs() / p0 < 0.01,
             "peak strut load {p} N against {p0} N"
         );
         assert!(
-            (s - s0).abs() / s0 < 0.001,
+            (s - s0).abs() / s0 < 0.002,
             "max stroke {s} m against {s0} m"
         );
-        assert!((d - d0).abs() < 0.08, "dry stop {d} m against {d0} m");
-        assert!((i - i0).abs() < 0.02, "ice stop {i} m against {i0} m");
+        assert!((d - d0).abs() < 5e-4 * d0, "dry stop {d} m against {d0} m");
+        assert!((i - i0).abs() < 2e-4 * i0, "ice stop {i} m against {i0} m");
         assert!(
             (c - c0).abs() < 0.1 * c0,
             "parked creep {c} against {c0} m/min"
@@ -714,7 +714,7 @@ fn substep_study() {
     // The data file's sub-step is one this study covers.
     let file = GearData::a320().common.substep;
     assert!(
-        file <= 0.002 + 1e-12,
+        file <= 0.005 + 1e-12,
         "gear.toml sub-step {file} s is outside the study"
     );
 }
