@@ -138,6 +138,9 @@ pub struct Instance<M: CoSimModel> {
     start_values: Values,
     /// Table row of each value reference, per store.
     rows: [Vec<u16>; 4],
+    /// What `fmi2SetReal` may accept for each Real value reference, read from the table
+    /// once so that the per-step check is one compact pass.
+    real_rules: Vec<RealRule>,
     strings_out: Vec<CString>,
     guid: String,
     inject_panic: Option<String>,
@@ -160,6 +163,19 @@ pub fn check_model<M: CoSimModel>() -> Result<StoreSizes, crate::variables::Tabl
     let sizes = check_table(M::VARIABLES)?;
     crate::variables::check_enums(M::VARIABLES, M::ENUMERATIONS)?;
     Ok(sizes)
+}
+
+/// Settability and range of one Real variable (see [`Instance::set_real`]).
+#[derive(Debug, Clone, Copy)]
+struct RealRule {
+    /// Settable before `fmi2ExitInitializationMode`.
+    before: bool,
+    /// Settable after it.
+    after: bool,
+    /// Lower limit (−∞ if none).
+    lo: f64,
+    /// Upper limit (+∞ if none).
+    hi: f64,
 }
 
 fn store_index(s: Store) -> usize {
@@ -191,6 +207,18 @@ impl<M: CoSimModel> Instance<M> {
         for (i, v) in M::VARIABLES.iter().enumerate() {
             rows[store_index(v.ty.store())][v.vr as usize] = i as u16;
         }
+        let real_rules = rows[store_index(Store::Real)]
+            .iter()
+            .map(|&row| {
+                let s = &M::VARIABLES[row as usize];
+                RealRule {
+                    before: s.set_allowed(false),
+                    after: s.set_allowed(true),
+                    lo: s.min.unwrap_or(f64::NEG_INFINITY),
+                    hi: s.max.unwrap_or(f64::INFINITY),
+                }
+            })
+            .collect();
         let model = M::instantiate(&ctx).map_err(InstantiateError)?;
         let values = Values::from_table(M::VARIABLES, sizes);
         let name = CString::new(ctx.instance_name.replace('\0', " ")).unwrap_or_default();
@@ -214,6 +242,7 @@ impl<M: CoSimModel> Instance<M> {
             start_values: values.clone(),
             values,
             rows,
+            real_rules,
             strings_out: Vec::new(),
             guid: model_guid::<M>(),
             inject_panic,
@@ -557,6 +586,25 @@ impl<M: CoSimModel> Instance<M> {
     /// `fmi2SetReal`: all values are checked (settable, finite, within min/max)
     /// before any is stored.
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Fmi2Status {
+        // One pass over the compact rules; only a refused value takes the checks below,
+        // which find it again and say why.
+        let initialized = self.core.state == FsmState::StepComplete;
+        let rules = &self.real_rules;
+        let fine = vrs.iter().zip(vals).all(|(&vr, &x)| {
+            rules.get(vr as usize).is_some_and(|r| {
+                (if initialized { r.after } else { r.before })
+                    && x.is_finite()
+                    && x >= r.lo
+                    && x <= r.hi
+            })
+        });
+        if fine {
+            for (&vr, &x) in vrs.iter().zip(vals) {
+                self.values.real[vr as usize] = x;
+            }
+            self.core.dirty = true;
+            return FMI2_OK;
+        }
         if let Err(s) = self.check_settable("fmi2SetReal", Store::Real, vrs) {
             return s;
         }

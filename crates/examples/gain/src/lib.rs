@@ -105,4 +105,23 @@ mod tests {
         assert_eq!(h.real("y[3]"), -1.5);
         assert!(h.set_real("y[0]", 1.0).is_err(), "outputs cannot be set");
     }
+
+    /// `fmi2SetReal` refuses what the table forbids (non-finite, outside [min, max], not
+    /// settable now) and keeps the previous value; an accepted value is stored.
+    #[test]
+    fn set_real_refuses_and_keeps_the_value() {
+        let mut h = Harness::<Gain>::new(None).unwrap();
+        h.init(0.0, None).unwrap();
+        h.set_real("u[1]", 0.25).unwrap();
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 2e150, -2e150] {
+            assert!(h.set_real("u[1]", bad).is_err(), "{bad} accepted");
+            assert_eq!(h.real("y[1]"), 0.5, "after refusing {bad}");
+        }
+        h.set_real("u[1]", 1e150).unwrap();
+        assert_eq!(h.real("y[1]"), 2e150, "the limit itself is inside");
+        assert!(
+            h.set_real("y[1]", 0.0).is_err(),
+            "an output after initialization"
+        );
+    }
 }
