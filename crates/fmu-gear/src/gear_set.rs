@@ -238,9 +238,24 @@ impl snapshot::Snapshot for GearSet {
     }
 }
 
-/// Horizontal heading of a runway-frame vector.
-fn heading(v: V3) -> f64 {
-    v[1].atan2(v[0])
+/// Unit vectors along and across a wheel's rolling direction in the runway plane (runway
+/// frame): the horizontal direction of the body x axis `xb` (runway frame), turned right by the
+/// steering angle `steer` (rad). No trigonometry for an unsteered wheel; a vertical body x axis
+/// (no horizontal direction) counts as heading along the runway.
+fn wheel_axes(xb: V3, steer: f64) -> (V3, V3) {
+    let n = (xb[0] * xb[0] + xb[1] * xb[1]).sqrt();
+    let (c0, s0) = if n > 1e-12 {
+        (xb[0] / n, xb[1] / n)
+    } else {
+        (1.0, 0.0)
+    };
+    let (c, s) = if steer == 0.0 {
+        (c0, s0)
+    } else {
+        let (sd, cd) = steer.sin_cos();
+        (c0 * cd - s0 * sd, s0 * cd + c0 * sd)
+    };
+    ([c, s, 0.0], [-s, c, 0.0])
 }
 
 impl GearSet {
@@ -290,8 +305,8 @@ impl GearSet {
         let vr = c.to_runway(kin.vel);
         let xb = c.to_runway([1.0, 0.0, 0.0]);
         for (leg, d) in self.legs.iter_mut().zip(self.data.legs.iter()) {
-            let psi = heading(xb) + leg.steering.angle;
-            let vx = vr[0] * psi.cos() + vr[1] * psi.sin();
+            let (ex, _) = wheel_axes(xb, leg.steering.angle);
+            let vx = dot(vr, ex);
             leg.wheel.omega = vx / d.tyre.radius;
         }
     }
@@ -431,9 +446,7 @@ impl GearSet {
         // contact-point velocity over the runway (stroke rate neglected in the horizontal)
         let r_s = sub(r, [0.0, 0.0, leg.strut.s]);
         let vr = c.to_runway(add(kin.vel, cross(kin.rates, r_s)));
-        let psi_w = heading(c.to_runway([1.0, 0.0, 0.0])) + steer;
-        let ex = [psi_w.cos(), psi_w.sin(), 0.0];
-        let ey = [-psi_w.sin(), psi_w.cos(), 0.0];
+        let (ex, ey) = wheel_axes(c.to_runway([1.0, 0.0, 0.0]), steer);
         let v_x = dot(vr, ex);
         let v_y = dot(vr, ey);
         let speed = (vr[0] * vr[0] + vr[1] * vr[1]).sqrt();
@@ -483,5 +496,35 @@ impl GearSet {
             patch_mode_x: leg.wheel.mode_x,
             patch_mode_y: leg.wheel.mode_y,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The wheel axes are those of the heading atan2(x_E, x_N) plus the steering angle, unit and
+    /// orthogonal, for any pitch and bank of the body x axis.
+    #[test]
+    fn wheel_axes_are_the_heading_plus_steering() {
+        for &(psi, theta) in &[(0.0, 0.0), (0.3, 0.1), (-2.9, -0.4), (1.6, 1.2), (3.1, 0.0)] {
+            let xb = [
+                (theta as f64).cos() * (psi as f64).cos(),
+                (theta as f64).cos() * (psi as f64).sin(),
+                -(theta as f64).sin(),
+            ];
+            for steer in [0.0, 0.2, -1.3] {
+                let (ex, ey) = wheel_axes(xb, steer);
+                let a = psi + steer;
+                let expect = [a.cos(), a.sin(), 0.0];
+                for k in 0..3 {
+                    assert!((ex[k] - expect[k]).abs() < 1e-14, "{psi} {theta} {steer}");
+                }
+                assert!((dot(ex, ex) - 1.0).abs() < 1e-15 && dot(ex, ey).abs() < 1e-15);
+                assert!((ey[0] + a.sin()).abs() < 1e-14 && (ey[1] - a.cos()).abs() < 1e-14);
+            }
+        }
+        let (ex, _) = wheel_axes([0.0, 0.0, -1.0], 0.0);
+        assert_eq!(ex, [1.0, 0.0, 0.0], "vertical body axis");
     }
 }
