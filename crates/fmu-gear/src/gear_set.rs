@@ -507,11 +507,12 @@ mod tests {
     /// orthogonal, for any pitch and bank of the body x axis.
     #[test]
     fn wheel_axes_are_the_heading_plus_steering() {
-        for &(psi, theta) in &[(0.0, 0.0), (0.3, 0.1), (-2.9, -0.4), (1.6, 1.2), (3.1, 0.0)] {
+        let cases: [(f64, f64); 5] = [(0.0, 0.0), (0.3, 0.1), (-2.9, -0.4), (1.6, 1.2), (3.1, 0.0)];
+        for (psi, theta) in cases {
             let xb = [
-                (theta as f64).cos() * (psi as f64).cos(),
-                (theta as f64).cos() * (psi as f64).sin(),
-                -(theta as f64).sin(),
+                theta.cos() * psi.cos(),
+                theta.cos() * psi.sin(),
+                -theta.sin(),
             ];
             for steer in [0.0, 0.2, -1.3] {
                 let (ex, ey) = wheel_axes(xb, steer);
