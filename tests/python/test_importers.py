@@ -306,8 +306,9 @@ def scaled_error(ours, columns, rows, first_row=0):
 
 @pytest.mark.parametrize("s", AIRCRAFT)
 def test_xcheck_scenario_is_the_use_case(s):
-    """Each xcheck scenario is its use case cut short: the same system, parameters, step and
-    stop condition (so the parameters cannot drift apart), every output recorded."""
+    """Each xcheck scenario is its use case cut short: the same system, parameters, step (10 ms;
+    the rto use case itself steps 20 ms) and stop condition (so the parameters cannot drift
+    apart), every output recorded."""
     x = pymaster.Scenario(ROOT / "scenarios" / f"xcheck-{s}.toml")
     o = pymaster.Scenario(ROOT / "scenarios" / f"{ORIGINAL[s]}.toml")
     assert x.names == o.names and x.connections == o.connections
@@ -315,7 +316,10 @@ def test_xcheck_scenario_is_the_use_case(s):
     for n in x.names:
         assert x.fmus[n]["parameters"] == o.fmus[n]["parameters"], n
         assert x.fmus[n]["path"][1] == o.fmus[n]["path"][1]
-    assert (x.step_size, x.stop, x.start_time) == (o.step_size, o.stop, o.start_time) and x.step_size == XSTEP
+    # The rto use case steps 20 ms (test_use_cases.py shows it equal to 10 ms); its cross-check
+    # runs at the system's 10 ms like the others.
+    assert o.step_size == (2 * XSTEP if s == "rto" else XSTEP)
+    assert (x.stop, x.start_time) == (o.stop, o.start_time) and x.step_size == XSTEP
     assert x.stop_time <= o.stop_time
     assert x.output_variables == [] and x.output_interval is None
 

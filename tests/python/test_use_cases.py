@@ -104,6 +104,42 @@ def test_rejected_takeoff_stops_near_the_papers_distance(rto):
     assert 2.0 < m["max_deceleration_mps2"] < 6.0
 
 
+def with_fixed_step(scenario, size):
+    """scenarios/<scenario>.toml renamed <scenario>-<ms>ms with its [step] table replaced by a
+    fixed step of `size` s, written with aircraft-system.toml into a temporary directory;
+    returns (path, name)."""
+    d = pathlib.Path(tempfile.mkdtemp(prefix=f"uc-{scenario}-step-"))
+    system = (ROOT / "scenarios" / "aircraft-system.toml").read_text()
+    fmus = FMU_DIR.resolve().as_posix()
+    (d / "aircraft-system.toml").write_text(system.replace('"target/fmu/', f'"{fmus}/'))
+    lines = (ROOT / "scenarios" / f"{scenario}.toml").read_text().splitlines()
+    # The [step] table (up to the next table) becomes the fixed step.
+    i = lines.index("[step]")
+    j = next(k for k in range(i + 1, len(lines)) if lines[k].startswith("["))
+    name = f"{scenario}-{round(size * 1000)}ms"
+    assert lines.count(f'name = "{scenario}"') == 1
+    lines = [f'name = "{name}"' if x == f'name = "{scenario}"' else x for x in lines]
+    (d / f"{name}.toml").write_text("\n".join(lines[:i] + ["[step]", f"size = {size}", ""] + lines[j:]) + "\n")
+    return d / f"{name}.toml", name
+
+
+def test_rto_20_ms_step_agrees_with_10_ms(rto):
+    """The rejected take-off's 20 ms macro step (scenarios/rto.toml) against the system's 10 ms:
+    the same abort and stop within a few centimetres (measured 2026-12-17: stop 7 cm shorter,
+    abort 0.2 m earlier, peak deceleration +0.7 %)."""
+    path, name = with_fixed_step("rto", 0.01)
+    _, fine = run(path, name)
+    _, coarse = rto
+    a, b = fine["metrics"], coarse["metrics"]
+    assert coarse["step_size_s"] == 0.02 and fine["step_size_s"] == 0.01
+    assert fine["status"] == coarse["status"] == "stopped"
+    assert abs(a["stop_distance_m"] - b["stop_distance_m"]) < 0.5
+    assert abs(a["abort_distance_m"] - b["abort_distance_m"]) < 1.0
+    assert abs(a["decision_speed_kt"] - b["decision_speed_kt"]) < 0.1
+    assert abs(a["max_deceleration_mps2"] - b["max_deceleration_mps2"]) < 0.03 * a["max_deceleration_mps2"]
+    assert abs(a["max_lateral_deviation_m"] - b["max_lateral_deviation_m"]) < 0.05
+
+
 def check_landing(m, rollout=True):
     assert m["touchdown"]
     # Aims (scenarios/autoland.toml): sink rate 0.3-0.9 m/s, 300-700 m past the threshold,
@@ -162,19 +198,8 @@ def test_city_pair_variable_step_agrees_with_10_ms_throughout(city_pair):
     """The mission's macro step (50 ms, 10 ms near the ground at speed) changes nothing that
     matters against 10 ms for the whole flight: the same flight states, fuel, touchdown and
     stop point within the stated margins."""
-    d = pathlib.Path(tempfile.mkdtemp(prefix="uc-city-pair-10ms-"))
-    system = (ROOT / "scenarios" / "aircraft-system.toml").read_text()
-    fmus = FMU_DIR.resolve().as_posix()
-    (d / "aircraft-system.toml").write_text(system.replace('"target/fmu/', f'"{fmus}/'))
-    lines = (ROOT / "scenarios" / "city-pair.toml").read_text().splitlines()
-    # The [step] table (up to the next table) becomes a fixed 10 ms step.
-    i = lines.index("[step]")
-    j = next(k for k in range(i + 1, len(lines)) if lines[k].startswith("["))
-    name = "city-pair-10ms"
-    assert lines.count('name = "city-pair"') == 1
-    lines = [f'name = "{name}"' if x == 'name = "city-pair"' else x for x in lines]
-    (d / f"{name}.toml").write_text("\n".join(lines[:i] + ["[step]", "size = 0.01", ""] + lines[j:]) + "\n")
-    out_fixed, fixed = run(d / f"{name}.toml", name)
+    path, name = with_fixed_step("city-pair", 0.01)
+    out_fixed, fixed = run(path, name)
     out_var, var = city_pair
     a, b = fixed["metrics"], var["metrics"]
     assert fixed["status"] == var["status"] == "stopped"
