@@ -565,14 +565,17 @@ impl<M: CoSimModel> Instance<M> {
             return s;
         }
         self.refresh();
+        // Copy and, in the same pass, note the first non-finite value: a feed-through
+        // output computed lazily from in-range inputs can still overflow.
+        let mut bad = None;
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.values.real[vr as usize];
+            let x = self.values.real[vr as usize];
+            *o = x;
+            if !x.is_finite() && bad.is_none() {
+                bad = Some(vr);
+            }
         }
-        // A feed-through output computed lazily from in-range inputs can still overflow.
-        if let Some(&vr) = vrs
-            .iter()
-            .find(|&&vr| !self.values.real[vr as usize].is_finite())
-        {
+        if let Some(vr) = bad {
             let name = self.spec(Store::Real, vr).name;
             let x = self.values.real[vr as usize];
             return self.error(
