@@ -75,7 +75,15 @@ fn work(tag: &str) -> (PathBuf, PathBuf) {
 #[test]
 fn back_to_back_runs_are_bit_identical_and_memory_stays_flat() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let sc = scenario("rto");
+    // The rejected take-off with the two EMAs on the right aileron (the scenario itself uses
+    // the filter actuator), so that every FMU's largest state is reset and re-run.
+    let mut sc = scenario("rto");
+    set_param(
+        &mut sc,
+        "actuators",
+        "aileron_right.dual_ema",
+        master::scenario::ParamValue::Boolean(true),
+    );
     let (w, out) = work("rto-20");
     let mut sim = Simulation::new(&sc, &w).unwrap_or_else(|e| panic!("{e}"));
     let first = sim.run(&out, &quiet()).unwrap_or_else(|e| panic!("{e}"));
@@ -96,7 +104,7 @@ fn back_to_back_runs_are_bit_identical_and_memory_stays_flat() {
     }
     let rss_end = rss_kb();
     println!("RSS after run 2: {rss_after_second} kB, after run 20: {rss_end} kB");
-    // 18 more runs of 3,864 macro steps: any per-run leak of the FMUs or the master would
+    // 18 more runs of 1,934 macro steps: any per-run leak of the FMUs or the master would
     // show; allow 2 MB for allocator noise.
     assert!(
         rss_end <= rss_after_second + 2048,
@@ -149,6 +157,13 @@ fn states_restored_into_fresh_instances_continue_bit_identically() {
     use master::scenario::ParamValue;
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let mut sc = scenario("rto");
+    // A runaway of EMA 2 needs the dual-EMA right aileron (the scenario flies the filter).
+    set_param(
+        &mut sc,
+        "actuators",
+        "aileron_right.dual_ema",
+        ParamValue::Boolean(true),
+    );
     set_param(&mut sc, "actuators", "ff.case", ParamValue::Integer(5));
     set_param(&mut sc, "actuators", "ff.start_time", ParamValue::Real(5.0));
     set_param(&mut sc, "gear", "runway.rcam", ParamValue::Integer(2));
