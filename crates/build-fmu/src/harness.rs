@@ -81,6 +81,15 @@ impl<M: CoSimModel> Harness<M> {
         let st = self.inst.set_real(&[s.vr], &[v]);
         self.check("set_real", st).map(|_| ())
     }
+    /// Set several Real variables by name in one `fmi2SetReal` call (all or none).
+    pub fn set_reals(&mut self, names: &[&str], vals: &[f64]) -> Result<(), String> {
+        let vrs = names
+            .iter()
+            .map(|n| lookup::<M>(n, Store::Real).map(|s| s.vr))
+            .collect::<Result<Vec<_>, _>>()?;
+        let st = self.inst.set_real(&vrs, vals);
+        self.check("set_reals", st).map(|_| ())
+    }
     /// Set an Integer or Enumeration variable by name.
     pub fn set_int(&mut self, name: &str, v: i32) -> Result<(), String> {
         let s = lookup::<M>(name, Store::Integer)?;

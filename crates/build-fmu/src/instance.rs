@@ -542,21 +542,32 @@ impl<M: CoSimModel> Instance<M> {
         self.check_vrs(function, store, vrs)?;
         let initialized = self.core.state == FsmState::StepComplete;
         for &vr in vrs {
-            let s = self.spec(store, vr);
-            if !s.set_allowed(initialized) {
-                return Err(self.error(
-                    function,
-                    &format!(
-                        "variable `{}` (value reference {vr}, causality {}, variability {}) cannot be set {}",
-                        s.name,
-                        s.causality.as_str(),
-                        s.variability.as_str(),
-                        if initialized { "after initialization" } else { "before initialization" }
-                    ),
-                ));
+            if !self.spec(store, vr).set_allowed(initialized) {
+                return Err(self.not_settable(function, store, vr, initialized));
             }
         }
         Ok(())
+    }
+
+    /// The refusal of a variable that cannot be set now.
+    fn not_settable(
+        &mut self,
+        function: &str,
+        store: Store,
+        vr: u32,
+        initialized: bool,
+    ) -> Fmi2Status {
+        let s = self.spec(store, vr);
+        self.error(
+            function,
+            &format!(
+                "variable `{}` (value reference {vr}, causality {}, variability {}) cannot be set {}",
+                s.name,
+                s.causality.as_str(),
+                s.variability.as_str(),
+                if initialized { "after initialization" } else { "before initialization" }
+            ),
+        )
     }
 
     /// `fmi2GetReal`.
@@ -587,51 +598,43 @@ impl<M: CoSimModel> Instance<M> {
     }
 
     /// `fmi2SetReal`: all values are checked (settable, finite, within min/max)
-    /// before any is stored.
+    /// before any is stored. The decisions come from the per-reference rules built
+    /// at instantiation (`real_rules`, from the variable table); the table itself is
+    /// read only to word a refusal.
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Fmi2Status {
-        // One pass over the compact rules; only a refused value takes the checks below,
-        // which find it again and say why.
         let initialized = self.core.state == FsmState::StepComplete;
-        let rules = &self.real_rules;
-        let fine = vrs.iter().zip(vals).all(|(&vr, &x)| {
-            rules.get(vr as usize).is_some_and(|r| {
-                (if initialized { r.after } else { r.before })
-                    && x.is_finite()
-                    && x >= r.lo
-                    && x <= r.hi
-            })
-        });
-        if fine {
-            for (&vr, &x) in vrs.iter().zip(vals) {
-                self.values.real[vr as usize] = x;
+        // Every reference known and settable now, then every value finite and in range.
+        for &vr in vrs {
+            match self.real_rules.get(vr as usize) {
+                None => {
+                    return self.error("fmi2SetReal", &format!("unknown value reference {vr}"));
+                }
+                Some(r) if !(if initialized { r.after } else { r.before }) => {
+                    return self.not_settable("fmi2SetReal", Store::Real, vr, initialized);
+                }
+                Some(_) => {}
             }
-            self.core.dirty = true;
-            return FMI2_OK;
-        }
-        if let Err(s) = self.check_settable("fmi2SetReal", Store::Real, vrs) {
-            return s;
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
-            let s = self.spec(Store::Real, vr);
-            let bad = if !x.is_finite() {
-                Some("is not finite")
-            } else if s.min.is_some_and(|lo| x < lo) || s.max.is_some_and(|hi| x > hi) {
-                Some("is outside [min, max]")
+            let r = self.real_rules[vr as usize];
+            let why = if !x.is_finite() {
+                "is not finite"
+            } else if x < r.lo || x > r.hi {
+                "is outside [min, max]"
             } else {
-                None
+                continue;
             };
-            if let Some(why) = bad {
-                return self.error(
-                    "fmi2SetReal",
-                    &format!(
-                        "value {x} for `{}` {why} (min {:?}, max {:?}, unit {})",
-                        s.name,
-                        s.min,
-                        s.max,
-                        s.unit.unwrap_or("1")
-                    ),
-                );
-            }
+            let s = self.spec(Store::Real, vr);
+            return self.error(
+                "fmi2SetReal",
+                &format!(
+                    "value {x} for `{}` {why} (min {:?}, max {:?}, unit {})",
+                    s.name,
+                    s.min,
+                    s.max,
+                    s.unit.unwrap_or("1")
+                ),
+            );
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
             self.values.real[vr as usize] = x;

@@ -179,6 +179,42 @@ mod tests {
         build_fmu::check_model::<BouncingBall>().unwrap();
     }
 
+    /// `fmi2SetReal` follows the table's causality and variability: a fixed parameter
+    /// (`g`) is settable before initialization and refused after it, a tunable one (`e`)
+    /// in both, an output (`h`) in neither; a value outside [min, max] is refused.
+    #[test]
+    fn set_real_follows_causality_and_variability() {
+        use build_fmu::harness::Harness;
+        let fresh = || Harness::<BouncingBall>::new(None).unwrap();
+        let mut b = fresh();
+        b.set_real("g", -3.71).unwrap();
+        b.set_real("e", 0.5).unwrap();
+        assert!(
+            b.set_real("h", 2.0).is_err(),
+            "output before initialization"
+        );
+        let mut b = fresh();
+        assert!(b.set_real("g", 1.0).is_err(), "g above its max 0");
+        let mut b = fresh();
+        b.set_real("g", -3.71).unwrap();
+        b.init(0.0, None).unwrap();
+        b.step(0.01).unwrap();
+        b.set_real("e", 0.6).unwrap();
+        assert_eq!(b.real("e"), 0.6);
+        assert!(
+            b.set_real("g", -9.81).is_err(),
+            "fixed parameter after initialization"
+        );
+        let mut b = fresh();
+        b.init(0.0, None).unwrap();
+        b.step(0.01).unwrap();
+        assert!(b.set_real("e", 1.5).is_err(), "e above its max 1");
+        let mut b = fresh();
+        b.init(0.0, None).unwrap();
+        b.step(0.01).unwrap();
+        assert!(b.set_real("h", 2.0).is_err(), "output after initialization");
+    }
+
     #[test]
     fn first_contact_at_free_fall_time() {
         // Dropped from 1 m: contact at t = sqrt(2 h / g) = 0.451524 s with v = -4.42945 m/s.

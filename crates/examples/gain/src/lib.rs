@@ -106,22 +106,43 @@ mod tests {
         assert!(h.set_real("y[0]", 1.0).is_err(), "outputs cannot be set");
     }
 
-    /// `fmi2SetReal` refuses what the table forbids (non-finite, outside [min, max], not
-    /// settable now) and keeps the previous value; an accepted value is stored.
+    /// `fmi2SetReal` refuses a non-finite or out-of-range value and keeps the previous
+    /// one (each case on a fresh instance: a refusal puts the instance in the Error state);
+    /// the limit itself is accepted.
     #[test]
     fn set_real_refuses_and_keeps_the_value() {
-        let mut h = Harness::<Gain>::new(None).unwrap();
-        h.init(0.0, None).unwrap();
-        h.set_real("u[1]", 0.25).unwrap();
         for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 2e150, -2e150] {
+            let mut h = Harness::<Gain>::new(None).unwrap();
+            h.init(0.0, None).unwrap();
+            h.set_real("u[1]", 0.25).unwrap();
             assert!(h.set_real("u[1]", bad).is_err(), "{bad} accepted");
             assert_eq!(h.real("y[1]"), 0.5, "after refusing {bad}");
         }
+        let mut h = Harness::<Gain>::new(None).unwrap();
+        h.init(0.0, None).unwrap();
         h.set_real("u[1]", 1e150).unwrap();
         assert_eq!(h.real("y[1]"), 2e150, "the limit itself is inside");
-        assert!(
-            h.set_real("y[1]", 0.0).is_err(),
-            "an output after initialization"
+    }
+
+    /// A batch with one refused value stores none of its values.
+    #[test]
+    fn set_real_batch_is_all_or_nothing() {
+        let mut h = Harness::<Gain>::new(None).unwrap();
+        h.init(0.0, None).unwrap();
+        h.set_reals(&["u[0]", "u[2]"], &[0.5, 1.5]).unwrap();
+        assert_eq!((h.real("y[0]"), h.real("y[2]")), (1.0, 3.0));
+        assert!(h.set_reals(&["u[0]", "u[2]"], &[0.75, f64::NAN]).is_err());
+        assert_eq!(
+            (h.real("y[0]"), h.real("y[2]")),
+            (1.0, 3.0),
+            "nothing stored"
         );
+        let mut h = Harness::<Gain>::new(None).unwrap();
+        h.init(0.0, None).unwrap();
+        assert!(
+            h.set_reals(&["u[0]", "y[2]"], &[0.75, 0.0]).is_err(),
+            "an output in the batch"
+        );
+        assert_eq!(h.real("y[0]"), 0.0, "nothing stored");
     }
 }
