@@ -4,7 +4,8 @@ Two-mass oscillator (two FMUs, Jacobi, fixed step): our master (`cargo xtask run
 libcosimpy from the SSP our master exported agree to 1e-9.
 
 Four-FMU aircraft (Airframe, FlightControl, Actuators, LandingGear; aircraft-system.toml:
-Gauss-Seidel gear -> fcs -> actuators -> airframe, sequential init_order, 10 ms), on
+Gauss-Seidel gear -> fcs -> actuators -> airframe, sequential init_order, 10 ms; the rto use case
+itself steps 20 ms), on
 scenarios/xcheck-{cruise-turn,rto,city-pair}.toml (every output at every step) and on the use
 cases cruise-turn, rto and city-pair-short themselves:
 
@@ -152,7 +153,10 @@ XSTEP = 0.01
 # (fmpy's), where the stick/slip friction and anti-skid cycling of the gear amplify ulp changes
 # of t and h (2026-12-17, gear sub-step 2 ms: rto 7.8e-3 "ns" and 4.3e-3 "accumulate", both in the
 # nose strut rate; the track of the stopped aircraft, 0.18 on fmpy's grid, is left out, see
-# UNDEFINED_BELOW).
+# UNDEFINED_BELOW). The amplification depends erratically on the gear sub-step: measured with
+# xcheck-rto's filter actuator, 2.5 ms gave 2.6e-2, 5 ms 1.0 (an event near the stop moved by one
+# step on fmpy's grid), and the data file's 4 ms 6e-11 (both grids; cruise-turn 3e-10,
+# city-pair 2e-7).
 # The tolerances leave a margin of 4 (rto) to 400 for model changes. They are what an importer with
 # our initialization and Jacobi coupling would have to meet (test_*_agrees_with_master).
 GRID_TOL = {"cruise-turn": 1e-8, "city-pair": 1e-4, "rto": 3e-2}

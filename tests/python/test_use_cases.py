@@ -125,8 +125,8 @@ def with_fixed_step(scenario, size):
 
 def test_rto_20_ms_step_agrees_with_10_ms(rto):
     """The rejected take-off's 20 ms macro step (scenarios/rto.toml) against the system's 10 ms:
-    the same abort and stop within a few centimetres (measured 2026-12-17: stop 7 cm shorter,
-    abort 0.2 m earlier, peak deceleration +0.7 %)."""
+    the same abort and stop within the bounds below (measured 2026-12-17: stop 19 cm shorter,
+    abort 0.3 m earlier, decision speed 0.02 kt lower, peak deceleration +0.7 %)."""
     path, name = with_fixed_step("rto", 0.01)
     _, fine = run(path, name)
     _, coarse = rto

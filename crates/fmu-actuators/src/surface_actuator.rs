@@ -177,8 +177,13 @@ impl SurfaceActuator {
         self.phi[0]
     }
 
-    /// Advance by `h` seconds with the command `cmd` (rad) held over the step.
+    /// Advance by `h` seconds with the command `cmd` (rad) held over the step. A
+    /// non-positive or non-finite `h` does nothing (it would also match the caches'
+    /// empty markers).
     pub fn step(&mut self, cmd: f64, h: f64) {
+        if !(h > 0.0 && h.is_finite()) {
+            return;
+        }
         let p = self.params;
         let c = cmd.clamp(p.min, p.max);
         match p.order {
@@ -187,8 +192,8 @@ impl SurfaceActuator {
                     self.decay = (-h / time_constant).exp();
                     self.decay_h = h;
                 }
-                let (x, v) =
-                    first_order_with(self.x, c, time_constant, p.rate_limit, h, self.decay);
+                let decay = self.decay;
+                let (x, v) = first_order_with(self.x, c, time_constant, p.rate_limit, h, || decay);
                 self.x = x;
                 self.v = v;
             }
@@ -223,12 +228,19 @@ impl SurfaceActuator {
 /// Exact solution of ẋ = sat_R((c − x)/τ) over `h` for constant `c`.
 /// Returns the position and the rate at the end of the step.
 pub fn first_order_exact(x: f64, c: f64, tau: f64, rate: f64, h: f64) -> (f64, f64) {
-    first_order_with(x, c, tau, rate, h, (-h / tau).exp())
+    first_order_with(x, c, tau, rate, h, || (-h / tau).exp())
 }
 
-/// [`first_order_exact`] with the whole step's decay `decay_h` = e^(−h/τ) given
-/// (cached by the caller): it serves a step without a rate-limited segment.
-fn first_order_with(x: f64, c: f64, tau: f64, rate: f64, h: f64, decay_h: f64) -> (f64, f64) {
+/// [`first_order_exact`] with the whole step's decay e^(−h/τ) from `decay_h` (cached
+/// by the caller), asked for only by a step without a rate-limited segment.
+fn first_order_with(
+    x: f64,
+    c: f64,
+    tau: f64,
+    rate: f64,
+    h: f64,
+    decay_h: impl FnOnce() -> f64,
+) -> (f64, f64) {
     let e = c - x;
     let band = rate * tau;
     if e.abs() > band {
@@ -241,7 +253,7 @@ fn first_order_with(x: f64, c: f64, tau: f64, rate: f64, h: f64, decay_h: f64) -
         let e1 = s * band * (-(h - t_sat) / tau).exp();
         return (c - e1, e1 / tau);
     }
-    let e1 = e * decay_h;
+    let e1 = e * decay_h();
     (c - e1, e1 / tau)
 }
 

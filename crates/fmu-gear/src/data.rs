@@ -6,7 +6,7 @@
 //! format = "gear-v1"
 //!
 //! [common]
-//! substep = 0.005           # s, internal integration sub-step (> 0, ≤ 0.005)
+//! substep = 0.004           # s, internal integration sub-step (> 0, ≤ 0.005)
 //! wow_threshold = 1000.0    # N, normal force for "touching"
 //! wow_on_delay = 0.05       # s, debounce before weight-on-wheels is set
 //! wow_off_delay = 0.2       # s, debounce before it is cleared

@@ -9,7 +9,7 @@
 //!
 //! # Co-simulation integration
 //! [`GearSet::step`] advances the gear over one communication step `dt` in `n = ⌈dt / substep⌉` equal
-//! sub-steps (5 ms by default, chosen by the sub-step study in tests/rig.rs). Over the step the
+//! sub-steps (4 ms by default, chosen by the sub-step study in tests/rig.rs). Over the step the
 //! airframe motion is *extrapolated* from the inputs at the start of the step: body velocity and body
 //! rates held constant, attitude integrated from the rates, position integrated from the velocity. The stiff internal states (unsprung mass on the tyre, orifice
 //! and end stops, wheel spin against the elastic patch) use a linearly implicit (A-stable) sub-step, the

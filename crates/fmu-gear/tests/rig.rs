@@ -602,17 +602,35 @@ fn steering_step_gives_kinematic_turn_radius() {
 
 /// The checks both step studies run at communication step `h`: static settle, 3 m/s drop,
 /// maximum braking from 100 kt on a dry and an icy runway, parked creep (m per minute).
-fn study_row(h: f64) -> (Static, Drop, Stop, Stop, f64) {
-    let s = static_settle(h);
-    let d = drop_test(h, 3.0);
-    let dry = max_braking(h, RunwayCondition::dry(), AntiSkid::FullyModulating);
-    let ice = max_braking(
-        h,
-        RunwayCondition::new(Surface::Ice, 0.0),
-        AntiSkid::FullyModulating,
-    );
-    let (creep, _) = parked_creep(h, IDLE);
-    (s, d, dry, ice, creep)
+/// One row of the step studies: static settle, 3 m/s drop, the dry and icy fully modulating
+/// stops, the wet stop with the slip controller (the anti-skid acting on the wheel-spin mode)
+/// and the parked creep.
+struct StudyRow {
+    stat: Static,
+    drop: Drop,
+    dry: Stop,
+    ice: Stop,
+    wet_slip: Stop,
+    creep: f64,
+}
+
+fn study_row(h: f64) -> StudyRow {
+    StudyRow {
+        stat: static_settle(h),
+        drop: drop_test(h, 3.0),
+        dry: max_braking(h, RunwayCondition::dry(), AntiSkid::FullyModulating),
+        ice: max_braking(
+            h,
+            RunwayCondition::new(Surface::Ice, 0.0),
+            AntiSkid::FullyModulating,
+        ),
+        wet_slip: max_braking(
+            h,
+            RunwayCondition::new(Surface::Wet, 0.0),
+            AntiSkid::SlipController,
+        ),
+        creep: parked_creep(h, IDLE).0,
+    }
 }
 
 #[test]
@@ -622,7 +640,14 @@ fn step_size_study() {
     );
     let mut rows = Vec::new();
     for h in [0.005, 0.01, 0.02] {
-        let (s, d, dry, ice, creep) = study_row(h);
+        let StudyRow {
+            stat: s,
+            drop: d,
+            dry,
+            ice,
+            creep,
+            ..
+        } = study_row(h);
         println!(
             "H = {:>2.0} ms: {:+.4} | {:.3} | {:.1} | {:.4} | {:.1} | {:.1} | {:.1e} | lift-off {}",
             h * 1e3,
@@ -650,71 +675,83 @@ fn step_size_study() {
 
 /// The gear's internal sub-step (`common.substep` of gear.toml) against a 0.125 ms reference, at a
 /// 10 ms communication step: the static load, a 3 m/s drop (peak main strut load and stroke), the
-/// dry and icy maximum-braking stops and the parked creep converge; the data file's 5 ms comes
-/// from this study.
+/// dry and icy maximum-braking stops, the wet stop with the slip controller and the parked creep
+/// converge, each within a bound proportional to the sub-step; the data file's 4 ms comes from
+/// this study.
 #[test]
 fn substep_study() {
     let h = 0.01;
     println!(
-        "sub-step study (H = 10 ms; sub-step in ms): static Fz error %, drop peak main strut kN, max main stroke m, peak nz, dry stop m, ice stop m, parked creep mm/min"
+        "sub-step study (H = 10 ms; sub-step in ms): static Fz error %, drop peak main strut kN, max main stroke m, peak nz, dry stop m, ice stop m, wet slip-controller stop m, parked creep mm/min"
     );
     let mut rows = Vec::new();
-    for substep in [0.000125, 0.0005, 0.001, 0.002, 0.005] {
-        let row = with_substep(substep, || study_row(h));
-        let (s, d, dry, ice, creep) = &row;
+    let substeps = [0.000125, 0.0005, 0.001, 0.002, 0.004, 0.005];
+    for substep in substeps {
+        let r = with_substep(substep, || study_row(h));
+        let (s, d) = (&r.stat, &r.drop);
         println!(
-            "{:>5.3} ms: {:+.4} | {:.2} | {:.4} | {:.3} | {:.2} | {:.2} | {:.1e} | lift-off {}",
+            "{:>5.3} ms: {:+.4} | {:.2} | {:.4} | {:.3} | {:.2} | {:.2} | {:.2} | {:.1e} | lift-off {}",
             substep * 1e3,
             s.fz_error * 100.0,
             d.peak_strut[LEFT] / 1e3,
             d.max_stroke[LEFT],
             d.peak_nz,
-            dry.distance,
-            ice.distance,
-            creep * 1e3,
+            r.dry.distance,
+            r.ice.distance,
+            r.wet_slip.distance,
+            r.creep * 1e3,
             d.main_lift_off
         );
         assert!(s.fz_error.abs() < 1e-5, "static load error {}", s.fz_error);
         assert!(!d.main_lift_off);
-        rows.push((
+        rows.push([
             d.peak_strut[LEFT],
             d.max_stroke[LEFT],
-            dry.distance,
-            ice.distance,
-            *creep,
-        ));
+            r.dry.distance,
+            r.ice.distance,
+            r.wet_slip.distance,
+            r.creep,
+        ]);
     }
-    let (p0, s0, d0, i0, c0) = rows[0];
-    for &(p, s, d, i, c) in &rows[1..] {
+    // Relative change per ms of sub-step allowed for each figure, 2 to 4 times the largest
+    // measured per ms (2026-12-17, at the data file's 4 ms: peak +0.22 %, stroke +0.04 %, dry
+    // −5 cm of 287 m, ice +3 cm of 2,852 m, wet slip-controller −2.8 m of 487 m (−0.58 %, first
+    // order: −0.35 % at 2 ms), creep +1.2 %; at 5 ms ice +15 cm).
+    let per_ms = [
+        ("peak strut load", 2e-3),
+        ("max stroke", 4e-4),
+        ("dry stop", 1e-4),
+        ("ice stop", 4e-5),
+        ("wet slip-controller stop", 4e-3),
+        ("parked creep", 1e-2),
+    ];
+    let r0 = rows[0];
+    for (substep, r) in substeps.iter().zip(&rows).skip(1) {
+        let rel: Vec<f64> = (0..6).map(|k| (r[k] - r0[k]) / r0[k]).collect();
         println!(
-            "  vs 0.125 ms: peak {:+.3} %, stroke {:+.3} %, dry {:+.3} m, ice {:+.3} m, creep {:+.1} %",
-            (p - p0) / p0 * 100.0,
-            (s - s0) / s0 * 100.0,
-            d - d0,
-            i - i0,
-            (c - c0) / c0 * 100.0
+            "  {:.3} ms vs 0.125 ms: peak {:+.3} %, stroke {:+.3} %, dry {:+.3} m, ice {:+.3} m, wet slip {:+.3} m, creep {:+.1} %",
+            substep * 1e3,
+            rel[0] * 100.0,
+            rel[1] * 100.0,
+            r[2] - r0[2],
+            r[3] - r0[3],
+            r[4] - r0[4],
+            rel[5] * 100.0
         );
-        // Up to 5 ms (measured at 5 ms: peak +0.32 %, stroke +0.06 %, dry stop −4 cm of
-        // 287 m, icy stop +15 cm of 2,852 m, creep +1.8 %); asserted with a margin of 3 to 5.
-        assert!(
-            (p - p0).abs() / p0 < 0.01,
-            "peak strut load {p} N against {p0} N"
-        );
-        assert!(
-            (s - s0).abs() / s0 < 0.002,
-            "max stroke {s} m against {s0} m"
-        );
-        assert!((d - d0).abs() < 5e-4 * d0, "dry stop {d} m against {d0} m");
-        assert!((i - i0).abs() < 2e-4 * i0, "ice stop {i} m against {i0} m");
-        assert!(
-            (c - c0).abs() < 0.1 * c0,
-            "parked creep {c} against {c0} m/min"
-        );
+        for (k, (what, rate)) in per_ms.iter().enumerate() {
+            let bound = rate * substep * 1e3;
+            assert!(
+                rel[k].abs() < bound,
+                "{what} at {} ms: {:+.3e} relative, bound {bound:.1e}",
+                substep * 1e3,
+                rel[k]
+            );
+        }
     }
     // The data file's sub-step is one this study covers.
     let file = GearData::a320().common.substep;
     assert!(
-        file <= 0.005 + 1e-12,
+        file <= substeps[substeps.len() - 1] + 1e-12,
         "gear.toml sub-step {file} s is outside the study"
     );
 }
