@@ -676,8 +676,8 @@ fn step_size_study() {
 /// The gear's internal sub-step (`common.substep` of gear.toml) against a 0.125 ms reference, at a
 /// 10 ms communication step: the static load, a 3 m/s drop (peak main strut load and stroke), the
 /// dry and icy maximum-braking stops, the wet stop with the slip controller and the parked creep
-/// converge, each within a bound proportional to the sub-step; the data file's 4 ms comes from
-/// this study.
+/// converge, each within a bound of its own per sub-step; the data file's 4 ms comes from this
+/// study.
 #[test]
 fn substep_study() {
     let h = 0.01;
@@ -713,20 +713,30 @@ fn substep_study() {
             r.creep,
         ]);
     }
-    // Relative change per ms of sub-step allowed for each figure, 2 to 4 times the largest
-    // measured per ms (2026-12-17, at the data file's 4 ms: peak +0.22 %, stroke +0.04 %, dry
-    // −5 cm of 287 m, ice +3 cm of 2,852 m, wet slip-controller −2.8 m of 487 m (−0.58 %, first
-    // order: −0.35 % at 2 ms), creep +1.2 %; at 5 ms ice +15 cm).
-    let per_ms = [
-        ("peak strut load", 2e-3),
-        ("max stroke", 4e-4),
-        ("dry stop", 1e-4),
-        ("ice stop", 4e-5),
-        ("wet slip-controller stop", 4e-3),
-        ("parked creep", 1e-2),
+    // Relative change allowed per row for each figure (peak strut load, max stroke, dry stop,
+    // ice stop, wet slip-controller stop, parked creep): 2 to 5 times the change measured on
+    // 2026-12-17, and for the rows up to 2 ms never looser than the bounds of the earlier
+    // study (peak 0.4 %, stroke 0.1 %, dry 8 cm, ice 2 cm, creep 10 %). Measured at the data
+    // file's 4 ms: peak +0.22 %, stroke +0.04 %, dry −5 cm of 287 m, ice +3 cm of 2,852 m,
+    // wet slip-controller −2.8 m of 487 m (−0.58 %, first order: −0.35 % at 2 ms), creep
+    // +1.2 %; at 5 ms the icy stop jumps to +15 cm.
+    let names = [
+        "peak strut load",
+        "max stroke",
+        "dry stop",
+        "ice stop",
+        "wet slip-controller stop",
+        "parked creep",
+    ];
+    let bounds: [[f64; 6]; 5] = [
+        [1e-3, 2e-4, 1e-4, 7e-6, 2e-3, 1e-2],       // 0.5 ms
+        [2e-3, 4e-4, 1.5e-4, 7e-6, 4e-3, 1.5e-2],   // 1 ms
+        [4e-3, 8e-4, 2.5e-4, 7e-6, 8e-3, 3e-2],     // 2 ms
+        [6e-3, 1.2e-3, 4e-4, 3e-5, 1.2e-2, 5e-2],   // 4 ms
+        [8e-3, 1.6e-3, 4e-4, 1.5e-4, 1.6e-2, 7e-2], // 5 ms
     ];
     let r0 = rows[0];
-    for (substep, r) in substeps.iter().zip(&rows).skip(1) {
+    for ((substep, r), bound) in substeps.iter().zip(&rows).skip(1).zip(&bounds) {
         let rel: Vec<f64> = (0..6).map(|k| (r[k] - r0[k]) / r0[k]).collect();
         println!(
             "  {:.3} ms vs 0.125 ms: peak {:+.3} %, stroke {:+.3} %, dry {:+.3} m, ice {:+.3} m, wet slip {:+.3} m, creep {:+.1} %",
@@ -738,13 +748,14 @@ fn substep_study() {
             r[4] - r0[4],
             rel[5] * 100.0
         );
-        for (k, (what, rate)) in per_ms.iter().enumerate() {
-            let bound = rate * substep * 1e3;
+        for k in 0..6 {
             assert!(
-                rel[k].abs() < bound,
-                "{what} at {} ms: {:+.3e} relative, bound {bound:.1e}",
+                rel[k].abs() < bound[k],
+                "{} at {} ms: {:+.3e} relative, bound {:.1e}",
+                names[k],
                 substep * 1e3,
-                rel[k]
+                rel[k],
+                bound[k]
             );
         }
     }
