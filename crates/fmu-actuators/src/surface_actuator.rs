@@ -296,6 +296,20 @@ pub(crate) mod tests {
         }
     }
 
+    /// Second-order parameters: natural frequency `w` (rad/s), damping `zeta`, rate limit
+    /// `rate` (rad/s) and travel [`min`, `max`] (rad).
+    fn second(w: f64, zeta: f64, rate: f64, min: f64, max: f64) -> FilterParams {
+        FilterParams {
+            order: FilterOrder::Second {
+                natural_frequency: w,
+                damping: zeta,
+            },
+            rate_limit: rate,
+            min,
+            max,
+        }
+    }
+
     /// Gain and phase (rad) of the response to a unit-amplitude sine at `w`,
     /// by correlation over whole periods after a settling time.
     pub(crate) fn freq_response(
@@ -389,15 +403,7 @@ pub(crate) mod tests {
     #[test]
     fn second_order_step_and_resonance_match_the_closed_form() {
         let (w, z) = (30.0, 0.6);
-        let p = FilterParams {
-            order: FilterOrder::Second {
-                natural_frequency: w,
-                damping: z,
-            },
-            rate_limit: 100.0,
-            min: -1.0,
-            max: 1.0,
-        };
+        let p = second(w, z, 100.0, -1.0, 1.0);
         let mut a = SurfaceActuator::new(p, 0.0);
         let h = 1e-3;
         let wd = w * (1.0 - z * z).sqrt();
@@ -431,15 +437,7 @@ pub(crate) mod tests {
 
     #[test]
     fn second_order_respects_rate_and_position_limits() {
-        let p = FilterParams {
-            order: FilterOrder::Second {
-                natural_frequency: 40.0,
-                damping: 0.4,
-            },
-            rate_limit: 0.5,
-            min: -0.2,
-            max: 0.3,
-        };
+        let p = second(40.0, 0.4, 0.5, -0.2, 0.3);
         let mut a = SurfaceActuator::new(p, 0.0);
         let mut max_rate: f64 = 0.0;
         for k in 0..8000 {
@@ -462,15 +460,7 @@ pub(crate) mod tests {
     #[test]
     fn second_order_whole_step_only_where_no_limit_can_engage() {
         let (w, zeta) = (25.0, 0.8);
-        let p = FilterParams {
-            order: FilterOrder::Second {
-                natural_frequency: w,
-                damping: zeta,
-            },
-            rate_limit: 1.0,
-            min: -0.436,
-            max: 0.262,
-        };
+        let p = second(w, zeta, 1.0, -0.436, 0.262);
         let dt = 0.05;
         let mut whole = 0;
         for &x0 in &[-0.43, -0.1, 0.0, 0.05, 0.25] {
