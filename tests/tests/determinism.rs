@@ -75,15 +75,8 @@ fn work(tag: &str) -> (PathBuf, PathBuf) {
 #[test]
 fn back_to_back_runs_are_bit_identical_and_memory_stays_flat() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    // The rejected take-off with the two EMAs on the right aileron (the scenario itself uses
-    // the filter actuator), so that every FMU's largest state is reset and re-run.
-    let mut sc = scenario("rto");
-    set_param(
-        &mut sc,
-        "actuators",
-        "aileron_right.dual_ema",
-        master::scenario::ParamValue::Boolean(true),
-    );
+    // With the two EMAs, so that every FMU's largest state is reset and re-run.
+    let sc = rto_with_emas();
     let (w, out) = work("rto-20");
     let mut sim = Simulation::new(&sc, &w).unwrap_or_else(|e| panic!("{e}"));
     let first = sim.run(&out, &quiet()).unwrap_or_else(|e| panic!("{e}"));
@@ -134,6 +127,19 @@ fn two_threads_give_the_series_of_a_run_alone() {
     assert_bit_identical(&alone, &b, "thread b");
 }
 
+/// The rejected take-off with the two EMAs on the flexible right aileron (the scenario itself
+/// flies the filter actuator there).
+fn rto_with_emas() -> Scenario {
+    let mut sc = scenario("rto");
+    set_param(
+        &mut sc,
+        "actuators",
+        "aileron_right.dual_ema",
+        master::scenario::ParamValue::Boolean(true),
+    );
+    sc
+}
+
 /// Set (or replace) a parameter of instance `inst` in the scenario.
 fn set_param(sc: &mut Scenario, inst: &str, name: &str, value: master::scenario::ParamValue) {
     use master::scenario::Located;
@@ -156,14 +162,8 @@ fn set_param(sc: &mut Scenario, inst: &str, name: &str, value: master::scenario:
 fn states_restored_into_fresh_instances_continue_bit_identically() {
     use master::scenario::ParamValue;
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
-    let mut sc = scenario("rto");
-    // A runaway of EMA 2 needs the dual-EMA right aileron (the scenario flies the filter).
-    set_param(
-        &mut sc,
-        "actuators",
-        "aileron_right.dual_ema",
-        ParamValue::Boolean(true),
-    );
+    // A runaway of EMA 2 needs the dual-EMA right aileron.
+    let mut sc = rto_with_emas();
     set_param(&mut sc, "actuators", "ff.case", ParamValue::Integer(5));
     set_param(&mut sc, "actuators", "ff.start_time", ParamValue::Real(5.0));
     set_param(&mut sc, "gear", "runway.rcam", ParamValue::Integer(2));
