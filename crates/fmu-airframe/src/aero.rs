@@ -203,19 +203,111 @@ impl AeroInputs {
 }
 
 /// One additive term of a coefficient: `table(inputs) · Π multiply`.
+///
+/// Built once by [`Term::new`] and read-only afterwards (only the table's bracket cache
+/// and clamping flag change in a look-up), so the evaluation plan it derives from its
+/// inputs, factors and table, [`Form`], always matches them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Term {
-    /// Name for messages (e.g. `"CL_basic"`).
-    pub name: String,
-    /// Table axes, in table order.
-    pub inputs: Vec<Var>,
-    /// Variables the table value is multiplied by.
-    pub multiply: Vec<Var>,
-    /// The table (dimension = `inputs.len()`).
-    pub table: Table,
+    name: String,
+    inputs: Vec<Var>,
+    multiply: Vec<Var>,
+    table: Table,
+    form: Form,
+}
+
+/// How a [`Term`] is evaluated: its table part and its factors, resolved at construction
+/// so an evaluation reads neither the table's axes nor the two variable lists.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Form {
+    table: TablePart,
+    factors: Factors,
+}
+
+/// The table part of a [`Form`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum TablePart {
+    /// A table without axes: this value.
+    Constant(f64),
+    /// A table over one input.
+    One(Var),
+    /// A table over two inputs (in table order).
+    Two(Var, Var),
+    /// A table over three or more inputs.
+    More,
+}
+
+/// The factors of a [`Form`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Factors {
+    /// No factor.
+    None,
+    /// One variable.
+    One(Var),
+    /// Two variables (in `multiply` order).
+    Two(Var, Var),
+    /// Three or more.
+    More,
 }
 
 impl Term {
+    /// A term named `name` (for messages, e.g. `"CL_basic"`): `table`, whose axes are
+    /// `inputs` in table order, times each variable of `multiply`.
+    ///
+    /// # Panics
+    /// If the table's dimension differs from the number of inputs.
+    pub fn new(name: String, inputs: Vec<Var>, multiply: Vec<Var>, table: Table) -> Self {
+        assert_eq!(
+            table.dims(),
+            inputs.len(),
+            "term {name}: a table over {} axes for {} inputs",
+            table.dims(),
+            inputs.len()
+        );
+        let table_part = match *inputs.as_slice() {
+            [] => TablePart::Constant(table.value_at_origin()),
+            [a] => TablePart::One(a),
+            [a, b] => TablePart::Two(a, b),
+            _ => TablePart::More,
+        };
+        let factors = match *multiply.as_slice() {
+            [] => Factors::None,
+            [a] => Factors::One(a),
+            [a, b] => Factors::Two(a, b),
+            _ => Factors::More,
+        };
+        Self {
+            name,
+            inputs,
+            multiply,
+            table,
+            form: Form {
+                table: table_part,
+                factors,
+            },
+        }
+    }
+
+    /// Name for messages (e.g. `"CL_basic"`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Table axes, in table order.
+    pub fn inputs(&self) -> &[Var] {
+        &self.inputs
+    }
+
+    /// Variables the table value is multiplied by.
+    pub fn multiply(&self) -> &[Var] {
+        &self.multiply
+    }
+
+    /// The table (dimension = `inputs().len()`).
+    pub fn table(&self) -> &Table {
+        &self.table
+    }
+
     /// Evaluate the term.
     pub fn eval(&mut self, x: &AeroInputs) -> f64 {
         self.eval_values(&x.values())
@@ -227,37 +319,31 @@ impl Term {
     /// the table look-ups stay out of line.
     #[inline(always)]
     pub fn eval_values(&mut self, v: &[f64; N_VARS]) -> f64 {
-        let mut y = if self.inputs.is_empty() {
-            self.table.eval(&[])
-        } else {
-            self.table_value(v)
+        let y = match self.form.table {
+            TablePart::Constant(c) => c,
+            _ => self.table_value(v),
         };
-        match *self.multiply.as_slice() {
-            [] => y,
-            [a] => y * v[a as usize],
-            [a, b] => y * v[a as usize] * v[b as usize],
-            ref ms => {
-                for m in ms {
-                    y *= v[*m as usize];
-                }
-                y
-            }
+        match self.form.factors {
+            Factors::None => y,
+            Factors::One(a) => y * v[a as usize],
+            Factors::Two(a, b) => y * v[a as usize] * v[b as usize],
+            Factors::More => self.multiply.iter().fold(y, |y, m| y * v[*m as usize]),
         }
     }
 
     /// The table's value at the term's inputs (one or more).
     #[inline(never)]
     fn table_value(&mut self, v: &[f64; N_VARS]) -> f64 {
-        match *self.inputs.as_slice() {
-            [] => self.table.eval(&[]),
-            [a] => self.table.eval(&[v[a as usize]]),
-            [a, b] => self.table.eval(&[v[a as usize], v[b as usize]]),
-            ref inputs => {
+        match self.form.table {
+            TablePart::Constant(c) => c,
+            TablePart::One(a) => self.table.eval_1d(v[a as usize]),
+            TablePart::Two(a, b) => self.table.eval_2d(v[a as usize], v[b as usize]),
+            TablePart::More => {
                 let mut args = [0.0; crate::table::MAX_DIMS];
-                for (a, var) in args.iter_mut().zip(inputs) {
+                for (a, var) in args.iter_mut().zip(&self.inputs) {
                     *a = v[*var as usize];
                 }
-                self.table.eval(&args[..inputs.len()])
+                self.table.eval(&args[..self.inputs.len()])
             }
         }
     }
@@ -685,6 +771,83 @@ mod tests {
             assert!(far.is_finite() && far < 1e3, "{far}");
             assert_eq!(m.ground_effect.factors(far), (1.0, 1.0));
         }
+    }
+
+    /// Every form of term (a constant or a table over one, two or three inputs, times none
+    /// to three factors) sums to exactly what its terms give one by one.
+    #[test]
+    fn coefficient_sums_equal_their_terms_bit_for_bit() {
+        let mut m = AeroModel::empty(Reference {
+            area: 1.0,
+            span: 1.0,
+            chord: 1.0,
+            moment_point: [0.0; 3],
+            min_airspeed: 1.0,
+        });
+        let a = vec![-0.1, 0.0, 0.1, 0.3];
+        let mach = vec![0.2, 0.8];
+        let flap = vec![0.0, 0.5];
+        let tables = [
+            Table::constant(0.0137),
+            Table::new(vec![a.clone()], vec![0.1, 0.3, 0.7, 0.2]).unwrap(),
+            Table::new(
+                vec![a.clone(), mach.clone()],
+                (0..8).map(|i| 0.1 * i as f64 - 0.3).collect(),
+            )
+            .unwrap(),
+            Table::new(
+                vec![a, mach, flap],
+                (0..16).map(|i| (i as f64).sin()).collect(),
+            )
+            .unwrap(),
+        ];
+        let inputs = [
+            vec![],
+            vec![Var::Alpha],
+            vec![Var::Alpha, Var::Mach],
+            vec![Var::Alpha, Var::Mach, Var::Flap],
+        ];
+        let factors = [
+            vec![],
+            vec![Var::QHat],
+            vec![Var::Elevator, Var::Gear],
+            vec![Var::Beta, Var::Rudder, Var::AbsBeta],
+        ];
+        let mut terms = Vec::new();
+        for (table, inputs) in tables.iter().zip(&inputs) {
+            for multiply in &factors {
+                terms.push(Term::new(
+                    "t".into(),
+                    inputs.clone(),
+                    multiply.clone(),
+                    table.clone(),
+                ));
+            }
+        }
+        m.cm = terms.clone();
+        let x = AeroInputs {
+            alpha: 0.071,
+            beta: -0.03,
+            mach: 0.61,
+            flap: 0.2,
+            elevator: -0.04,
+            rudder: 0.05,
+            gear: 0.7,
+            q_hat: 0.002,
+            ..Default::default()
+        };
+        let by_terms: f64 = terms.iter_mut().map(|t| t.eval(&x)).sum();
+        assert_eq!(m.coefficients(&x).cm.to_bits(), by_terms.to_bits());
+        // Each term against the general table look-up times its factors, in order.
+        for t in &mut terms {
+            let args: Vec<f64> = t.inputs().iter().map(|v| x.get(*v)).collect();
+            let table_value = t.table().clone().eval(&args);
+            let expected = t.multiply().iter().fold(table_value, |y, v| y * x.get(*v));
+            assert_eq!(t.eval(&x).to_bits(), expected.to_bits(), "{:?}", t.inputs());
+        }
+        let t = &terms[15];
+        assert_eq!(t.inputs(), &[Var::Alpha, Var::Mach, Var::Flap]);
+        assert_eq!(t.multiply().len(), 3);
     }
 
     #[test]

@@ -740,12 +740,7 @@ fn term(src: &Src, dir: &Path, coef: &str, raw: &TermRaw) -> Result<Term, LoadEr
             ));
         }
     };
-    Ok(Term {
-        name: format!("{coef}_{name}"),
-        inputs,
-        multiply,
-        table,
-    })
+    Ok(Term::new(format!("{coef}_{name}"), inputs, multiply, table))
 }
 
 /// Pitch at rest: (−π/2, π/2), where the 3-2-1 Euler angles the pose is built from are regular.

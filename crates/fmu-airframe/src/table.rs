@@ -125,6 +125,11 @@ impl Table {
         }
     }
 
+    /// The value at the first breakpoint of every axis: a constant table's value.
+    pub fn value_at_origin(&self) -> f64 {
+        self.values[0]
+    }
+
     /// Number of axes.
     pub fn dims(&self) -> usize {
         self.axes.len()
@@ -253,9 +258,14 @@ impl Table {
         }
     }
 
-    /// [`Table::eval_nd`] for one axis: the same corner weights, order and sums.
+    /// [`Table::eval`] of a table with exactly one axis: the same corner weights, order and
+    /// sums as the general form, without its dispatch.
+    ///
+    /// # Panics
+    /// If the table has no axis (more axes than one are the caller's error: the first is
+    /// used).
     #[inline]
-    fn eval_1d(&mut self, x0: f64) -> f64 {
+    pub(crate) fn eval_1d(&mut self, x0: f64) -> f64 {
         let (i, f) = self.locate(0, x0);
         let s0 = self.step(0);
         let v = &self.values[i..];
@@ -265,9 +275,12 @@ impl Table {
         sum + f * v[s0]
     }
 
-    /// [`Table::eval_nd`] for two axes: the same corner weights, order and sums.
+    /// [`Table::eval`] of a table with exactly two axes, as [`Table::eval_1d`] for one.
+    ///
+    /// # Panics
+    /// If the table has fewer than two axes.
     #[inline]
-    fn eval_2d(&mut self, x0: f64, x1: f64) -> f64 {
+    pub(crate) fn eval_2d(&mut self, x0: f64, x1: f64) -> f64 {
         let (i0, f0) = self.locate(0, x0);
         let (i1, f1) = self.locate(1, x1);
         let base = i0 * self.strides[0] + i1 * self.strides[1];
