@@ -43,17 +43,20 @@ pub fn course(a: LatLon, b: LatLon) -> f64 {
 /// Direct problem: the point reached from `a` on initial course `crs` after `dist` m,
 /// and the course (rad) on arrival there.
 pub fn direct(a: LatLon, crs: f64, dist: f64) -> (LatLon, f64) {
-    let d = dist / EARTH_RADIUS;
     let (lat2, lon2) = environment::geodesy::gc_direct(a.lat, a.lon, crs, dist);
     let b = LatLon {
         lat: lat2,
         lon: lon2,
     };
-    // Arrival course from Clairaut's relation (cosφ2·sinθ2 = cosφ1·sinθ1), well
-    // conditioned at any distance.
-    let arr =
-        (crs.sin() * a.lat.cos()).atan2(d.cos() * a.lat.cos() * crs.cos() - a.lat.sin() * d.sin());
-    (b, arr)
+    (b, arrival_course(a, crs, dist))
+}
+
+/// The course (rad) on arrival after `dist` m from `a` on initial course `crs`: the second
+/// half of [`direct`], without the point. From Clairaut's relation (cosφ2·sinθ2 =
+/// cosφ1·sinθ1), well conditioned at any distance.
+pub fn arrival_course(a: LatLon, crs: f64, dist: f64) -> f64 {
+    let d = dist / EARTH_RADIUS;
+    (crs.sin() * a.lat.cos()).atan2(d.cos() * a.lat.cos() * crs.cos() - a.lat.sin() * d.sin())
 }
 
 /// Along-track and cross-track distance (m) of `p` relative to the great circle that
@@ -93,6 +96,26 @@ mod tests {
         assert!((course(muc, cdg).to_degrees() + 80.403).abs() < 0.01);
         let (b, _) = direct(muc, course(muc, cdg), distance(muc, cdg));
         assert!(distance(b, cdg) < 0.01);
+    }
+
+    /// The arrival course is the reverse of the course from the arrival point back to the
+    /// start, from 1 km to a third of the way round the Earth.
+    #[test]
+    fn arrival_course_is_the_reverse_of_the_way_back() {
+        let start = LatLon::from_deg(52.43, 22.97);
+        for crs_deg in [-170.0, -80.4, 0.0, 35.0, 100.0, 260.8] {
+            let crs = f64::to_radians(crs_deg);
+            for dist in [1e3, 1e5, 1.1e6, 6.7e6] {
+                let (b, arr) = direct(start, crs, dist);
+                assert_eq!(arr.to_bits(), arrival_course(start, crs, dist).to_bits());
+                let back = course(b, start) + std::f64::consts::PI;
+                let diff = (arr - back).sin().atan2((arr - back).cos());
+                assert!(
+                    diff.abs() < 1e-9,
+                    "{crs_deg} deg, {dist} m: {arr} vs {back}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -370,7 +370,7 @@ impl Trajectory {
 
     /// Course of the planned track at along-track distance `s` (rad).
     pub fn course_at(&self, s: f64) -> f64 {
-        nav::direct(self.departure, self.departure_course, s).1
+        nav::arrival_course(self.departure, self.departure_course, s)
     }
 
     /// Position on the planned track at along-track distance `s`.
