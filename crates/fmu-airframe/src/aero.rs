@@ -206,7 +206,7 @@ impl AeroInputs {
 ///
 /// Built once by [`Term::new`] and read-only afterwards (only the table's bracket cache
 /// and clamping flag change in a look-up), so the evaluation plan it derives from its
-/// inputs, factors and table, [`Form`], always matches them.
+/// inputs, factors and table (`Form`) always matches them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Term {
     name: String,

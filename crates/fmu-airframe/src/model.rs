@@ -140,42 +140,6 @@ pub struct Airframe {
     pub damping_uses_inertial_rates: bool,
     /// Air data of the state at the end of the last substep (a cache, see [`AirCache`]).
     air_cache: Option<AirCache>,
-    /// Mass properties of the mass state at the end of the last substep (a cache, see
-    /// [`MassCache`]).
-    mass_cache: MassCache,
-}
-
-/// Mass properties computed for one mass state. The end of a substep computes them for
-/// the state after the fuel burn, which the outputs and the next substep then read; a
-/// lookup compares the fuel and payload bit for bit, so a hit returns exactly what
-/// [`crate::mass::MassData::props`] would (the vehicle's mass data never change after
-/// loading).
-#[derive(Debug, Clone, Default)]
-struct MassCache {
-    fuel: Vec<f64>,
-    payload: f64,
-    props: Option<MassProps>,
-}
-
-impl MassCache {
-    fn get(&self, s: &MassState) -> Option<MassProps> {
-        let p = self.props?;
-        (self.payload.to_bits() == s.payload.to_bits()
-            && self.fuel.len() == s.fuel.len()
-            && self
-                .fuel
-                .iter()
-                .zip(&s.fuel)
-                .all(|(a, b)| a.to_bits() == b.to_bits()))
-        .then_some(p)
-    }
-
-    /// Remember `props` for `s` (no allocation once the fuel list has its length).
-    fn store(&mut self, s: &MassState, props: MassProps) {
-        self.fuel.clone_from(&s.fuel);
-        self.payload = s.payload;
-        self.props = Some(props);
-    }
 }
 
 /// Air data computed for one state, Earth model, wind and ISA offset. The end of a
@@ -231,7 +195,6 @@ impl Airframe {
             departure: None,
             damping_uses_inertial_rates: false,
             air_cache: None,
-            mass_cache: MassCache::default(),
         }
     }
 
@@ -247,9 +210,7 @@ impl Airframe {
 
     /// Current mass properties.
     pub fn mass_props(&self) -> MassProps {
-        self.mass_cache
-            .get(&self.state.mass)
-            .unwrap_or_else(|| self.aircraft.mass.props(&self.state.mass))
+        self.aircraft.mass.props(&self.state.mass)
     }
 
     /// Air data at a rigid-body state.
@@ -358,8 +319,6 @@ impl Airframe {
                     .fuel_flow;
             }
             self.state.fuel_used += self.aircraft.mass.burn(&mut self.state.mass, ff * h);
-            let props = self.aircraft.mass.props(&self.state.mass);
-            self.mass_cache.store(&self.state.mass, props);
             self.state.alpha_dot = if ad.tas > self.aircraft.aero.reference.min_airspeed {
                 (ad.alpha - self.state.alpha_prev) / h
             } else {
