@@ -220,9 +220,14 @@ pub struct GearSet {
     /// Take one step instead of the sub-steps while the gear is free in the air (see
     /// [`GearSet::step`]); off only to check that the shortcut changes nothing.
     pub free_air_shortcut: bool,
+    /// Take one step instead of the sub-steps while the aircraft is held at rest by its
+    /// brakes (see [`GearSet::held_at_rest`]); off only to check what the shortcut changes.
+    pub rest_shortcut: bool,
     legs: [Leg; LEGS],
     out: GearOutputs,
     time: f64,
+    /// Sub-steps the last step took.
+    substeps: usize,
 }
 
 impl snapshot::Snapshot for GearSet {
@@ -267,9 +272,11 @@ impl GearSet {
             runway: RunwayCondition::dry(),
             anti_skid: AntiSkid::FullyModulating,
             free_air_shortcut: true,
+            rest_shortcut: true,
             legs: [Leg::default(); LEGS],
             out: GearOutputs::default(),
             time: 0.0,
+            substeps: 0,
         }
     }
 
@@ -281,6 +288,11 @@ impl GearSet {
     /// Outputs of the last step.
     pub fn outputs(&self) -> &GearOutputs {
         &self.out
+    }
+
+    /// Number of sub-steps the last step took (1 in free air and held at rest).
+    pub fn last_substeps(&self) -> usize {
+        self.substeps
     }
 
     /// Per-leg run-time state (read only).
@@ -320,7 +332,11 @@ impl GearSet {
         let substep = self.data.common.substep;
         // Free in the air: the sub-steps would only repeat the free state (A-stable strut
         // step at rest on its extension stop, wheels off the ground), so one step does it.
+        // Held at rest by the brakes: the sub-steps would only refine a state that does not
+        // move (see `held_at_rest`), so one step does it too.
         let n = if self.free_air_shortcut && self.free_in_air(inputs, dt) {
+            1
+        } else if self.rest_shortcut && self.held_at_rest(inputs) {
             1
         } else {
             ((dt / substep).ceil() as usize).max(1)
@@ -372,7 +388,32 @@ impl GearSet {
             legs: legs_out,
         };
         self.time += dt;
+        self.substeps = n;
         &self.out
+    }
+
+    /// True when the aircraft stands still on its wheels with both main brakes applied, so
+    /// that sub-steps would only refine a state that does not move: the gear is down, every
+    /// leg has weight on wheels, both brake commands are at least 0.99 (the parking brake),
+    /// the CG moves slower than 1 mm/s, every wheel turns slower than
+    /// 0.01 rad/s (under 6 mm/s at the rim) and every strut strokes slower than 1 mm/s (settled).
+    /// Then the tyre patches are stuck, their relaxation is exact for any step, and the strut
+    /// step is A-stable, so one step of the communication step's length gives the state the
+    /// sub-steps give to within the settling that is left (in the mission: 1 N of 293 kN strut
+    /// force, 3e-8 m of position after 850 s at the gate; `tests/rig.rs`,
+    /// `rest_shortcut_leaves_the_parked_aircraft_unchanged`). A brake release, a push or a
+    /// strut still settling ends it in the same step.
+    fn held_at_rest(&self, inputs: &GearInputs) -> bool {
+        let v = inputs.kin.vel;
+        inputs.gear_down
+            && inputs.brake_left >= 0.99
+            && inputs.brake_right >= 0.99
+            && (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() < 1e-3
+            && self
+                .legs
+                .iter()
+                .all(|l| l.wheel.omega.abs() < 1e-2 && l.strut.v.abs() < 1e-3)
+            && self.out.legs.iter().all(|l| l.wow)
     }
 
     /// True when no tyre can reach the runway during a step of `dt` from `inputs` and every

@@ -94,7 +94,9 @@ impl Rig {
         if let Some(s) = SUBSTEP.with(|c| c.get()) {
             data.common.substep = s;
         }
-        let gear = GearSet::new(data);
+        let mut gear = GearSet::new(data);
+        // The sub-step study studies the sub-steps, also for the parked aircraft.
+        gear.rest_shortcut = SUBSTEP.with(|c| c.get()).is_none();
         // mains just touching, struts extended
         let z_main = gear.data().legs[LEFT].position[2] - CG[2];
         Rig {
@@ -261,7 +263,15 @@ fn static_settle_weight_and_nose_share() {
 }
 
 fn parked_creep(h: f64, thrust: f64) -> (f64, f64) {
+    parked_rig(h, thrust, true).1
+}
+
+/// A rig parked with both brakes, settled for 30 s, then 5 s at `thrust` and 60 s more, with
+/// or without the gear's rest shortcut; with the creep over the last minute (m) and the CG's x
+/// after the 35 s (m).
+fn parked_rig(h: f64, thrust: f64, shortcut: bool) -> (Rig, (f64, f64)) {
     let mut rig = Rig::new(h);
+    rig.gear.rest_shortcut = shortcut;
     rig.inputs.brake_left = 1.0;
     rig.inputs.brake_right = 1.0;
     rig.run(30.0);
@@ -270,7 +280,68 @@ fn parked_creep(h: f64, thrust: f64) -> (f64, f64) {
     let x0 = rig.body.pos[0];
     rig.run(60.0);
     let creep = (rig.body.pos[0] - x0).abs();
-    (creep, x0)
+    (rig, (creep, x0))
+}
+
+/// The rest shortcut (one step instead of the sub-steps while the brakes hold the aircraft
+/// still) engages when parked and changes the parked aircraft by less than the settling the
+/// sub-steps resolve: creep, settled position, strut forces and strokes as with the sub-steps.
+/// It does not engage once a brake is released, nor while rolling.
+#[test]
+fn rest_shortcut_leaves_the_parked_aircraft_unchanged() {
+    for h in [0.01, 0.02] {
+        let (a, (creep_a, x_a)) = parked_rig(h, IDLE, true);
+        let (b, (creep_b, x_b)) = parked_rig(h, IDLE, false);
+        assert_eq!(
+            a.gear.last_substeps(),
+            1,
+            "H {h}: the shortcut did not engage"
+        );
+        assert!(b.gear.last_substeps() > 1);
+        let (oa, ob) = (a.gear.outputs(), b.gear.outputs());
+        let mut worst_force = 0.0f64;
+        let mut worst_stroke = 0.0f64;
+        for i in 0..3 {
+            let (la, lb) = (&oa.legs[i], &ob.legs[i]);
+            worst_force =
+                worst_force.max((la.normal_force - lb.normal_force).abs() / lb.normal_force);
+            worst_stroke = worst_stroke.max((la.strut_deflection - lb.strut_deflection).abs());
+        }
+        println!(
+            "parked, H={} ms, rest shortcut on/off: creep {:.4e}/{:.4e} mm/min, x {:.4}/{:.4} mm, tyre loads within {:.1e}, strokes within {:.1e} m",
+            h * 1e3,
+            creep_a * 1e3,
+            creep_b * 1e3,
+            x_a * 1e3,
+            x_b * 1e3,
+            worst_force,
+            worst_stroke
+        );
+        assert!(
+            (creep_a - creep_b).abs() < 0.05 * creep_b,
+            "creep {creep_a} vs {creep_b}"
+        );
+        assert!((x_a - x_b).abs() < 1e-6, "x {x_a} vs {x_b}");
+        assert!(worst_force < 1e-13, "tyre load {worst_force}");
+        assert!(worst_stroke < 1e-13, "stroke {worst_stroke}");
+    }
+    // Released brakes or a rolling aircraft take the sub-steps.
+    let (mut rig, _) = parked_rig(0.02, IDLE, true);
+    rig.inputs.brake_left = 0.5;
+    rig.step();
+    assert!(
+        rig.gear.last_substeps() > 1,
+        "a released brake still took the shortcut"
+    );
+    let mut rig = Rig::settled(0.02);
+    rig.inputs.brake_left = 1.0;
+    rig.inputs.brake_right = 1.0;
+    rig.body.vel[0] = 1.0;
+    rig.step();
+    assert!(
+        rig.gear.last_substeps() > 1,
+        "a rolling aircraft took the shortcut"
+    );
 }
 
 #[test]
