@@ -334,9 +334,9 @@ impl GearSet {
         // step at rest on its extension stop, wheels off the ground), so one step does it.
         // Held at rest by the brakes: the sub-steps would only refine a state that does not
         // move (see `held_at_rest`), so one step does it too.
-        let n = if self.free_air_shortcut && self.free_in_air(inputs, dt) {
-            1
-        } else if self.rest_shortcut && self.held_at_rest(inputs) {
+        let one_step = (self.free_air_shortcut && self.free_in_air(inputs, dt))
+            || (self.rest_shortcut && self.held_at_rest(inputs));
+        let n = if one_step {
             1
         } else {
             ((dt / substep).ceil() as usize).max(1)
