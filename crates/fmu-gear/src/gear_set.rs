@@ -221,7 +221,7 @@ pub struct GearSet {
     /// [`GearSet::step`]); off only to check that the shortcut changes nothing.
     pub free_air_shortcut: bool,
     /// Take one step instead of the sub-steps while the aircraft is held at rest by its
-    /// brakes (see [`GearSet::held_at_rest`]); off only to check what the shortcut changes.
+    /// brakes (see `GearSet::held_at_rest`); off only to check what the shortcut changes.
     pub rest_shortcut: bool,
     legs: [Leg; LEGS],
     out: GearOutputs,
@@ -395,8 +395,9 @@ impl GearSet {
     /// True when the aircraft stands still on its wheels with both main brakes applied, so
     /// that sub-steps would only refine a state that does not move: the gear is down, every
     /// leg has weight on wheels, both brake commands are at least 0.99 (the parking brake),
-    /// the CG moves slower than 1 mm/s, every wheel turns slower than
-    /// 0.01 rad/s (under 6 mm/s at the rim) and every strut strokes slower than 1 mm/s (settled).
+    /// the CG moves slower than 1 mm/s and the body turns slower than 1 mrad/s, every wheel
+    /// turns slower than 0.01 rad/s (under 6 mm/s at the rim) and every strut strokes slower
+    /// than 1 mm/s (settled).
     /// Then the tyre patches are stuck, their relaxation is exact for any step, and the strut
     /// step is A-stable, so one step of the communication step's length gives the state the
     /// sub-steps give to within the settling that is left (in the mission: 1 N of 293 kN strut
@@ -404,11 +405,12 @@ impl GearSet {
     /// `rest_shortcut_leaves_the_parked_aircraft_unchanged`). A brake release, a push or a
     /// strut still settling ends it in the same step.
     fn held_at_rest(&self, inputs: &GearInputs) -> bool {
-        let v = inputs.kin.vel;
+        let (v, w) = (inputs.kin.vel, inputs.kin.rates);
         inputs.gear_down
             && inputs.brake_left >= 0.99
             && inputs.brake_right >= 0.99
-            && (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt() < 1e-3
+            && dot(v, v).sqrt() < 1e-3
+            && dot(w, w).sqrt() < 1e-3
             && self
                 .legs
                 .iter()

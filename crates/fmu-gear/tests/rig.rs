@@ -286,7 +286,7 @@ fn parked_rig(h: f64, thrust: f64, shortcut: bool) -> (Rig, (f64, f64)) {
 /// The rest shortcut (one step instead of the sub-steps while the brakes hold the aircraft
 /// still) engages when parked and changes the parked aircraft by less than the settling the
 /// sub-steps resolve: creep, settled position, strut forces and strokes as with the sub-steps.
-/// It does not engage once a brake is released, nor while rolling.
+/// It does not engage once a brake is released, nor while rolling or pitching.
 #[test]
 fn rest_shortcut_leaves_the_parked_aircraft_unchanged() {
     for h in [0.01, 0.02] {
@@ -341,6 +341,13 @@ fn rest_shortcut_leaves_the_parked_aircraft_unchanged() {
     assert!(
         rig.gear.last_substeps() > 1,
         "a rolling aircraft took the shortcut"
+    );
+    let (mut rig, _) = parked_rig(0.02, IDLE, true);
+    rig.body.rates[1] = 0.01;
+    rig.step();
+    assert!(
+        rig.gear.last_substeps() > 1,
+        "a pitching aircraft took the shortcut"
     );
 }
 
