@@ -138,10 +138,9 @@ const NUMBER_LEN: usize = 1 + 2 + 323 + 17;
 /// Writes `x` as `format!("{x}")` does: the shortest decimal digits that read back to the
 /// same `f64`, in positional notation without an exponent ("0.0000001",
 /// "1000000000000000000000"), no ".0" on whole numbers, "-0", "NaN", "inf" and "-inf".
-/// Where two digit strings of that shortest length read back to `x`, the last digit may
-/// differ from std's choice (65 of the 209,872 values of the unit test, most of them
-/// random bit patterns); the number
-/// read back is the same.
+/// Where two digit strings of that shortest length read back to `x` (an exact tie), the
+/// last digit may differ from std's choice (65 of the 209,872 values of the unit test, most
+/// of them random bit patterns); the number read back is the same.
 pub fn write_number(out: &mut impl Write, x: f64) -> std::io::Result<()> {
     out.write_all(layout(&mut zmij::Buffer::new(), &mut [0u8; NUMBER_LEN], x))
 }
@@ -190,9 +189,7 @@ fn layout<'a>(digits: &'a mut zmij::Buffer, text: &'a mut [u8; NUMBER_LEN], x: f
             }
         }
     }
-    // Digits before the point that are zeros after the first significant digit were
-    // counted in `point` through the loop above; trailing zeros of the fraction are
-    // dropped here.
+    // Trailing zeros of the fraction carry no value.
     while n > 1 && sig[n - 1] == b'0' {
         n -= 1;
     }
