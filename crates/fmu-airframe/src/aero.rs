@@ -713,6 +713,17 @@ impl AeroModel {
 mod tests {
     use super::*;
 
+    /// Reference geometry with the moment reference point at the origin.
+    fn reference(area: f64, span: f64, chord: f64, min_airspeed: f64) -> Reference {
+        Reference {
+            area,
+            span,
+            chord,
+            moment_point: [0.0; 3],
+            min_airspeed,
+        }
+    }
+
     #[test]
     fn ground_effect_numbers_match_physics_md() {
         let mut g = GroundEffect {
@@ -747,13 +758,7 @@ mod tests {
 
     #[test]
     fn far_field_shortcut_is_exact() {
-        let mut m = AeroModel::empty(Reference {
-            area: 122.6,
-            span: 34.1,
-            chord: 4.19,
-            moment_point: [0.0; 3],
-            min_airspeed: 1.0,
-        });
+        let mut m = AeroModel::empty(reference(122.6, 34.1, 4.19, 1.0));
         for (ra, rt) in [(9.48, 0.24), (5.0, 1.0), (12.0, 0.1)] {
             m.ground_effect = GroundEffect {
                 model: GroundEffectModel::PhillipsHunsaker,
@@ -777,13 +782,7 @@ mod tests {
     /// to three factors) sums to exactly what its terms give one by one.
     #[test]
     fn coefficient_sums_equal_their_terms_bit_for_bit() {
-        let mut m = AeroModel::empty(Reference {
-            area: 1.0,
-            span: 1.0,
-            chord: 1.0,
-            moment_point: [0.0; 3],
-            min_airspeed: 1.0,
-        });
+        let mut m = AeroModel::empty(reference(1.0, 1.0, 1.0, 1.0));
         let a = vec![-0.1, 0.0, 0.1, 0.3];
         let mach = vec![0.2, 0.8];
         let flap = vec![0.0, 0.5];
@@ -852,13 +851,7 @@ mod tests {
 
     #[test]
     fn loads_rotate_wind_to_body() {
-        let r = Reference {
-            area: 2.0,
-            span: 1.0,
-            chord: 1.0,
-            moment_point: [0.0; 3],
-            min_airspeed: 0.1,
-        };
+        let r = reference(2.0, 1.0, 1.0, 0.1);
         let m = AeroModel::empty(r);
         let c = Coefficients {
             cl: 1.0,
