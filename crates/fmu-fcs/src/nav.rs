@@ -109,7 +109,7 @@ mod tests {
                 let (b, arr) = direct(start, crs, dist);
                 assert_eq!(arr.to_bits(), arrival_course(start, crs, dist).to_bits());
                 let back = course(b, start) + std::f64::consts::PI;
-                let diff = (arr - back).sin().atan2((arr - back).cos());
+                let diff = crate::filters::wrap_pi(arr - back);
                 assert!(
                     diff.abs() < 1e-9,
                     "{crs_deg} deg, {dist} m: {arr} vs {back}"
