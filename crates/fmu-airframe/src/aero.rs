@@ -517,6 +517,25 @@ fn sum(terms: &mut [Term], v: &[f64; N_VARS]) -> f64 {
     terms.iter_mut().map(|t| t.eval_values(v)).sum()
 }
 
+/// [`sum`] of a moment coefficient's terms, or NaN where `part` leaves the moments out.
+#[inline]
+fn moment_sum(terms: &mut [Term], v: &[f64; N_VARS], part: Part) -> f64 {
+    match part {
+        Part::All => sum(terms, v),
+        Part::Forces => f64::NAN,
+    }
+}
+
+/// Which coefficients an evaluation needs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Part {
+    /// All six.
+    All,
+    /// Lift, drag and side force only (e.g. for the specific force an accelerometer
+    /// measures); the moment coefficients are NaN.
+    Forces,
+}
+
 /// Far-field bound of the Phillips & Hunsaker ground effect for one parameter set:
 /// from `h_over_b` ≥ `hb_far` the correlations round to exactly (ζ_L, ζ_D) = (1, 1)
 /// in `f64`, so [`AeroModel::coefficients`] skips their nine `powf` and three `exp`.
@@ -586,6 +605,14 @@ impl AeroModel {
 
     /// Evaluate the coefficients (ground effect applied).
     pub fn coefficients(&mut self, x: &AeroInputs) -> Coefficients {
+        self.coefficients_of(x, Part::All)
+    }
+
+    /// The coefficients `part` asks for; with [`Part::Forces`] the moment coefficients
+    /// are NaN and their terms are not evaluated. Each coefficient is a sum of its own
+    /// terms, so the force coefficients equal those of [`AeroModel::coefficients`] bit
+    /// for bit.
+    pub fn coefficients_of(&mut self, x: &AeroInputs, part: Part) -> Coefficients {
         let v = x.values();
         let cl_oge = sum(&mut self.cl, &v);
         let mut cd = sum(&mut self.cd, &v);
@@ -595,9 +622,9 @@ impl AeroModel {
             cl: zl * cl_oge,
             cd,
             cy: sum(&mut self.cy, &v),
-            c_roll: sum(&mut self.c_roll, &v),
-            cm: sum(&mut self.cm, &v),
-            cn: sum(&mut self.cn, &v),
+            c_roll: moment_sum(&mut self.c_roll, &v, part),
+            cm: moment_sum(&mut self.cm, &v, part),
+            cn: moment_sum(&mut self.cn, &v, part),
         }
     }
 

@@ -12,7 +12,7 @@ use environment::runway::RunwayFrame;
 use environment::wgs84::{EarthModel, Ellipsoid, Geodetic};
 use environment::{Mat3, Vec3};
 
-use crate::aero::AeroInputs;
+use crate::aero::{AeroInputs, Part};
 use crate::aircraft::Aircraft;
 use crate::engine::{EngineAmbient, EngineState};
 use crate::eom::{Eom, Loads, RigidBodyState};
@@ -250,7 +250,15 @@ impl Airframe {
 
     /// Aerodynamic and propulsive loads at a state (engine state held).
     pub fn load_breakdown(&mut self, s: &RigidBodyState, m: &MassProps) -> LoadBreakdown {
-        compute_loads(self, s, m, None)
+        compute_loads(self, s, m, None, Part::All)
+    }
+
+    /// Specific force at the CG (m/s², body axes): the aerodynamic, propulsive and
+    /// external forces of [`Airframe::load_breakdown`] over the mass, bit for bit, without
+    /// evaluating the moments.
+    pub fn specific_force(&mut self, s: &RigidBodyState, m: &MassProps) -> Vec3 {
+        let b = compute_loads(self, s, m, None, Part::Forces);
+        (b.aero_force + b.thrust_force + self.external.force) / m.mass
     }
 
     /// Set α̇'s memory to the current α (call after changing the state by hand).
@@ -282,7 +290,7 @@ impl Airframe {
             let held = (n_eng <= HELD_ENGINES && self.state.engines.len() == n_eng)
                 .then_some(&held[..n_eng]);
             eom.rk4_step(&mut body, h, &m, |s| {
-                let b = compute_loads(self, s, &m, held);
+                let b = compute_loads(self, s, &m, held, Part::All);
                 Loads {
                     force: b.aero_force + b.thrust_force + external.force,
                     moment: b.aero_moment + b.thrust_moment + external.moment,
@@ -455,12 +463,14 @@ fn h_over_b_air(ac: &Aircraft, runway: Option<&RunwayFrame>, ad: &AirData, cg: V
 }
 
 /// Loads at a state; `held` are the engines' thrust fractions if the caller holds them
-/// (one per engine), else they are computed from the engine states.
+/// (one per engine), else they are computed from the engine states. With
+/// [`Part::Forces`] the moments are NaN and not evaluated.
 fn compute_loads(
     af: &mut Airframe,
     s: &RigidBodyState,
     m: &MassProps,
     held: Option<&[f64]>,
+    part: Part,
 ) -> LoadBreakdown {
     // Only the Bartel & Young lapse reads the calibrated airspeed; nothing here the
     // latitude or longitude.
@@ -512,7 +522,7 @@ fn compute_loads(
         alpha_dot_hat: hat[3],
         h_over_b: h_over_b_air(&af.aircraft, af.ground_frame(s.pos_ecef), &ad, m.cg),
     };
-    let coeffs = af.aircraft.aero.coefficients(&inputs);
+    let coeffs = af.aircraft.aero.coefficients_of(&inputs, part);
     let (f, mo) = af
         .aircraft
         .aero
@@ -542,7 +552,12 @@ fn compute_loads(
         prev = Some((e, tmax));
         let fv = e.direction * e.net_thrust_at_max(st, fraction, tmax);
         tf += fv;
-        tm += (e.position - m.cg).cross(fv);
+        if part == Part::All {
+            tm += (e.position - m.cg).cross(fv);
+        }
+    }
+    if part == Part::Forces {
+        tm = Vec3::new(f64::NAN, f64::NAN, f64::NAN);
     }
     LoadBreakdown {
         aero_force: Vec3::from_array(f),
@@ -628,6 +643,76 @@ mod ground_frame_tests {
             );
             let hb = af.h_over_b(&af.state.body, Vec3::ZERO);
             assert!(hb > 300.0, "h/b {hb}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod specific_force_tests {
+    use super::*;
+    use environment::runway::Runway;
+
+    /// The forces-only evaluation behind the IMU output gives the specific force of the
+    /// full load evaluation bit for bit: in cruise, and low over the runway in ground
+    /// effect with the surfaces, flaps, gear, engines and an external force all acting.
+    #[test]
+    fn specific_force_equals_the_full_evaluation_bit_for_bit() {
+        let ac = crate::aircraft::Aircraft::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../data/aircraft/a320"
+        )))
+        .expect("a320 data");
+        let n_eng = ac.engines.len();
+        let mut af = Airframe::new(ac, EarthModel::default());
+        let rwy = Runway {
+            lat: 0.87,
+            lon: 0.15,
+            elevation: 110.0,
+            heading: 1.0,
+            length: 4000.0,
+            width: 45.0,
+        };
+        af.runway = Some(rwy.frame());
+        af.controls.throttle = vec![0.6; n_eng];
+        af.controls.reverse = vec![0.0; n_eng];
+        for e in &mut af.state.engines {
+            e.n1 = 0.8;
+        }
+        af.external.force = Vec3::new(-1200.0, 300.0, -45_000.0);
+        let cases = [
+            // (height, speed, pitch, elevator, aileron, rudder, flap, gear)
+            (11_000.0, 230.0, 0.03, -0.01, 0.0, 0.0, 0.0, 0.0),
+            (118.0, 70.0, 0.09, -0.08, 0.05, -0.03, 0.4, 1.0),
+            (140.0, 75.0, 0.05, 0.02, -0.1, 0.06, 0.6, 1.0),
+        ];
+        for (h, v, pitch, elevator, aileron, rudder, flap, gear) in cases {
+            af.state.body = af.eom.state_from(
+                Geodetic::new(0.87, 0.15, h),
+                Vec3::new(v * 1.0f64.cos(), v * 1.0f64.sin(), 1.5),
+                (0.04, pitch, 0.98),
+                Vec3::new(0.01, -0.02, 0.015),
+            );
+            af.state.alpha_dot = 0.01;
+            af.controls.elevator = elevator;
+            af.controls.aileron_left = -aileron;
+            af.controls.aileron_right = aileron;
+            af.controls.rudder = rudder;
+            af.controls.flap = flap;
+            af.controls.slat = flap;
+            af.controls.gear = gear;
+            let s = af.state.body;
+            let m = af.mass_props();
+            let b = af.load_breakdown(&s, &m);
+            let full = (b.aero_force + b.thrust_force + af.external.force) / m.mass;
+            let forces = af.specific_force(&s, &m);
+            for (a, e) in forces.to_array().iter().zip(full.to_array()) {
+                assert_eq!(
+                    a.to_bits(),
+                    e.to_bits(),
+                    "h {h}: {forces:?} against {full:?}"
+                );
+            }
+            assert!(b.aero_moment.norm() > 0.0);
         }
     }
 }

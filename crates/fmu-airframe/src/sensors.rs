@@ -134,9 +134,7 @@ impl Airframe {
         let s = self.state.body;
         let m = self.mass_props();
         let ad = self.air_data(&s);
-        let b = self.load_breakdown(&s, &m);
-        let f = b.aero_force + b.thrust_force + self.external.force;
-        out.imu_specific_force = f / m.mass;
+        out.imu_specific_force = self.specific_force(&s, &m);
         out.imu_rates = s.omega_bi;
         out.tas = ad.tas;
         out.cas = ad.cas;
