@@ -1,4 +1,4 @@
-//! `cargo xtask bench [--runs N] [--no-criterion] [--no-package] [--memory SCENARIO]`.
+//! `cargo xtask bench [--runs N] [--no-criterion] [--no-package] [--memory SCENARIO] [--instructions]`.
 //!
 //! 1. `cargo bench -p tests`: the criterion benchmarks (ABI cost per step, master overhead);
 //! 2. every use-case scenario that exists in `scenarios/` (cruise-turn, force-fight, rto,
@@ -6,7 +6,13 @@
 //!    run `N` times (default 3) in this process with `--no-package` semantics, its real-time
 //!    factor printed beside the paper's Dymola figure;
 //! 3. the peak resident memory (`VmHWM`) of a child process that runs the mission
-//!    (`xtask run city-pair --no-package --report-memory`).
+//!    (`xtask run city-pair --no-package --report-memory`);
+//! 4. with `--instructions`, each use case once more in a child under Valgrind's callgrind,
+//!    counting the instructions of the co-simulation loop alone (`Simulation::run_with`
+//!    and all it calls, the four FMUs included; loading, initialisation and the summary
+//!    left out). Unlike the wall time, this count does not depend on the machine's load or
+//!    clock, so it is the number to compare two versions by. The callgrind files stay in
+//!    `out/bench/callgrind/` for `callgrind_annotate`.
 //!
 //! The numbers also go to `out/bench/bench.json`.
 
@@ -49,6 +55,7 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
     let mut criterion = true;
     let mut package = true;
     let mut memory = "city-pair".to_string();
+    let mut instructions = false;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -65,6 +72,7 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
                 i += 1;
             }
             "--no-criterion" => criterion = false,
+            "--instructions" => instructions = true,
             "--no-package" => package = false,
             other => return Err(format!("unknown option `{other}`")),
         }
@@ -94,6 +102,7 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
         "scenario", "RTF median", "RTF min", "RTF max", "paper Dymola", "sim time [s]"
     );
     let mut table = Map::new();
+    let mut counted: Vec<(String, f64)> = Vec::new();
     let cases: Vec<(String, Option<f64>)> = USE_CASES
         .iter()
         .flat_map(|&(name, paper)| {
@@ -142,6 +151,47 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
             name.into(),
             json!({ "rtf": rtf, "rtf_median": med, "sim_time_s": sim, "paper_dymola_rtf": paper }),
         );
+        if instructions {
+            // `force-fight` runs each of its cases for `sim` seconds in one process.
+            let runs_in = if name == "force-fight" {
+                crate::run::FORCE_FIGHT_CASES.len()
+            } else {
+                1
+            };
+            counted.push((name.to_string(), sim * runs_in as f64));
+        }
+    }
+    if instructions {
+        println!("\n== instructions of the co-simulation loop (callgrind, Simulation::run_with)");
+        println!(
+            "{:<14} {:>16} {:>22} {:>14}",
+            "scenario", "instructions", "per simulated second", "simulated [s]"
+        );
+        let dir = out.join("callgrind");
+        match crate::soak::ensure_valgrind() {
+            Err(e) => failures.push(e),
+            Ok(()) => {
+                for (name, sim) in &counted {
+                    match count_instructions(name, &dir) {
+                        Ok(n) => {
+                            let per_s = n as f64 / sim;
+                            println!(
+                                "{name:<14} {:>16} {per_s:>22.0} {sim:>14.1}",
+                                group_thousands(n)
+                            );
+                            if let Some(Json::Object(row)) = table.get_mut(name.as_str()) {
+                                row.insert("instructions".into(), json!(n));
+                                row.insert("instructions_per_sim_s".into(), json!(per_s));
+                            }
+                        }
+                        Err(e) => {
+                            println!("{name:<14} failed: {}", e.lines().next().unwrap_or(""));
+                            failures.push(format!("instructions of {name}: {e}"));
+                        }
+                    }
+                }
+            }
+        }
     }
     println!("\n== peak memory of `{memory}` (child process, VmHWM)");
     let memory_kib = if crate::run::scenario_path(&memory).exists() {
@@ -204,6 +254,54 @@ fn variants(name: &str) -> Vec<String> {
     found
 }
 
+/// Runs `xtask run <scenario> --no-package` as a child under callgrind, collecting only
+/// inside `Simulation::run_with`, and returns the instructions counted (the `totals:` line
+/// of the callgrind file `dir/<scenario>.out`).
+fn count_instructions(scenario: &str, dir: &std::path::Path) -> Result<u64, String> {
+    let exe = std::env::current_exe().map_err(|e| format!("current_exe: {e}"))?;
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let file = dir.join(format!("{scenario}.out"));
+    let o = Command::new("valgrind")
+        .arg("--tool=callgrind")
+        .arg(format!("--callgrind-out-file={}", file.display()))
+        .arg("--toggle-collect=*Simulation::run_with*")
+        .arg(exe)
+        .args(["run", scenario, "--no-package", "--out"])
+        .arg(dir.join("runs"))
+        .current_dir(root())
+        .output()
+        .map_err(|e| format!("cannot start valgrind: {e}"))?;
+    if !o.status.success() {
+        return Err(format!(
+            "the run under callgrind failed: {}",
+            String::from_utf8_lossy(&o.stderr).trim()
+        ));
+    }
+    let text = std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
+    parse_totals(&text).ok_or_else(|| format!("{}: no `totals:` line", file.display()))
+}
+
+/// The instruction count of a callgrind file's `totals:` line (the first event is `Ir`).
+fn parse_totals(text: &str) -> Option<u64> {
+    text.lines()
+        .find_map(|l| l.strip_prefix("totals:"))
+        .and_then(|v| v.split_whitespace().next())
+        .and_then(|v| v.parse().ok())
+}
+
+/// `n` with a comma every three digits (11,741,577,392).
+fn group_thousands(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// Runs `xtask run <scenario> --no-package --report-memory` as a child and reads its VmHWM.
 fn child_peak_memory(scenario: &str) -> Result<u64, String> {
     let exe = std::env::current_exe().map_err(|e| format!("current_exe: {e}"))?;
@@ -230,6 +328,21 @@ fn child_peak_memory(scenario: &str) -> Result<u64, String> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn callgrind_totals_parse() {
+        let s = "events: Ir\nfn=(1) main\n0 5\nsummary: 164820820\ntotals: 164820820\n";
+        assert_eq!(super::parse_totals(s), Some(164_820_820));
+        assert_eq!(super::parse_totals("events: Ir\n"), None);
+    }
+
+    #[test]
+    fn thousands_are_grouped() {
+        assert_eq!(super::group_thousands(0), "0");
+        assert_eq!(super::group_thousands(999), "999");
+        assert_eq!(super::group_thousands(1000), "1,000");
+        assert_eq!(super::group_thousands(11_741_577_392), "11,741,577,392");
+    }
+
     #[test]
     fn vmhwm_parses() {
         let s = "Name:\txtask\nVmPeak:\t  100 kB\nVmHWM:\t   20480 kB\nVmRSS:\t 1 kB\n";
