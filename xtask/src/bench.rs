@@ -7,12 +7,15 @@
 //!    factor printed beside the paper's Dymola figure;
 //! 3. the peak resident memory (`VmHWM`) of a child process that runs the mission
 //!    (`xtask run city-pair --no-package --report-memory`);
-//! 4. with `--instructions`, each use case once more in a child under Valgrind's callgrind,
-//!    counting the instructions of the co-simulation loop alone (`Simulation::run_with`
-//!    and all it calls, the four FMUs included; loading, initialisation and the summary
-//!    left out). Unlike the wall time, this count does not depend on the machine's load or
-//!    clock, so it is the number to compare two versions by. The callgrind files stay in
-//!    `out/bench/callgrind/` for `callgrind_annotate`.
+//! 4. with `--instructions`, each use case once more in a child under Valgrind's callgrind
+//!    (installed with apt when missing), counting the instructions of `Simulation::run_with`
+//!    and all it calls, the four FMUs included: the setup, parameters and initialisation of
+//!    the instances (the airframe's trim among them), the macro steps, and the metrics and
+//!    summary; the scenario's loading and the FMUs' unpacking and instantiation are left
+//!    out. Unlike the wall time, this count does not depend on the machine's load or clock,
+//!    so it is the number to compare two versions by. The callgrind files stay in
+//!    `out/bench/callgrind/` for `callgrind_annotate`, the runs' CSVs in
+//!    `out/bench/callgrind/runs/`.
 //!
 //! The numbers also go to `out/bench/bench.json`.
 
@@ -102,7 +105,7 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
         "scenario", "RTF median", "RTF min", "RTF max", "paper Dymola", "sim time [s]"
     );
     let mut table = Map::new();
-    let mut counted: Vec<(String, f64)> = Vec::new();
+    let mut counted: Vec<String> = Vec::new();
     let cases: Vec<(String, Option<f64>)> = USE_CASES
         .iter()
         .flat_map(|&(name, paper)| {
@@ -152,36 +155,46 @@ pub fn bench_cli(args: &[String]) -> Result<(), String> {
             json!({ "rtf": rtf, "rtf_median": med, "sim_time_s": sim, "paper_dymola_rtf": paper }),
         );
         if instructions {
-            // `force-fight` runs each of its cases for `sim` seconds in one process.
-            let runs_in = if name == "force-fight" {
-                crate::run::FORCE_FIGHT_CASES.len()
-            } else {
-                1
-            };
-            counted.push((name.to_string(), sim * runs_in as f64));
+            counted.push(name.to_string());
         }
     }
     if instructions {
         println!("\n== instructions of the co-simulation loop (callgrind, Simulation::run_with)");
         println!(
-            "{:<14} {:>16} {:>22} {:>14}",
-            "scenario", "instructions", "per simulated second", "simulated [s]"
+            "{:<14} {:>16} {:>14} {:>12} {:>16} {:>14}",
+            "scenario",
+            "instructions",
+            "simulated [s]",
+            "macro steps",
+            "per macro step",
+            "per sim. second"
         );
         let dir = out.join("callgrind");
         match crate::soak::ensure_valgrind() {
             Err(e) => failures.push(e),
             Ok(()) => {
-                for (name, sim) in &counted {
+                for name in &counted {
                     match count_instructions(name, &dir) {
-                        Ok(n) => {
-                            let per_s = n as f64 / sim;
+                        Ok(c) => {
+                            let per_step = c.instructions as f64 / c.macro_steps as f64;
+                            let per_s = c.instructions as f64 / c.sim_time_s;
                             println!(
-                                "{name:<14} {:>16} {per_s:>22.0} {sim:>14.1}",
-                                group_thousands(n)
+                                "{name:<14} {:>16} {:>14.1} {:>12} {per_step:>16.0} {per_s:>14.0}",
+                                group_thousands(c.instructions),
+                                c.sim_time_s,
+                                c.macro_steps
                             );
                             if let Some(Json::Object(row)) = table.get_mut(name.as_str()) {
-                                row.insert("instructions".into(), json!(n));
-                                row.insert("instructions_per_sim_s".into(), json!(per_s));
+                                row.insert(
+                                    "instructions".into(),
+                                    json!({
+                                        "count": c.instructions,
+                                        "sim_time_s": c.sim_time_s,
+                                        "macro_steps": c.macro_steps,
+                                        "per_macro_step": per_step,
+                                        "per_sim_s": per_s,
+                                    }),
+                                );
                             }
                         }
                         Err(e) => {
@@ -254,17 +267,29 @@ fn variants(name: &str) -> Vec<String> {
     found
 }
 
+/// What one run under callgrind counted, and over how much simulation.
+struct Count {
+    /// Instructions inside `Simulation::run_with`.
+    instructions: u64,
+    /// Simulated time of the run (s; all cases of `force-fight`).
+    sim_time_s: f64,
+    /// Macro steps of the run (all cases of `force-fight`).
+    macro_steps: u64,
+}
+
 /// Runs `xtask run <scenario> --no-package` as a child under callgrind, collecting only
-/// inside `Simulation::run_with`, and returns the instructions counted (the `totals:` line
-/// of the callgrind file `dir/<scenario>.out`).
-fn count_instructions(scenario: &str, dir: &std::path::Path) -> Result<u64, String> {
+/// inside `Simulation::run_with`: the instructions counted (the `totals:` line of the
+/// callgrind file `dir/<scenario>.out`), with the simulated time and macro steps from the
+/// summaries the run wrote to `dir/runs/` (for `force-fight`, the sum over its cases).
+fn count_instructions(scenario: &str, dir: &std::path::Path) -> Result<Count, String> {
     let exe = std::env::current_exe().map_err(|e| format!("current_exe: {e}"))?;
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let file = dir.join(format!("{scenario}.out"));
     let o = Command::new("valgrind")
         .arg("--tool=callgrind")
         .arg(format!("--callgrind-out-file={}", file.display()))
-        .arg("--toggle-collect=*Simulation::run_with*")
+        .arg("-q")
+        .arg("--toggle-collect=*Simulation::run_with")
         .arg(exe)
         .args(["run", scenario, "--no-package", "--out"])
         .arg(dir.join("runs"))
@@ -272,13 +297,58 @@ fn count_instructions(scenario: &str, dir: &std::path::Path) -> Result<u64, Stri
         .output()
         .map_err(|e| format!("cannot start valgrind: {e}"))?;
     if !o.status.success() {
-        return Err(format!(
-            "the run under callgrind failed: {}",
-            String::from_utf8_lossy(&o.stderr).trim()
-        ));
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        let last = stderr.trim().lines().last().unwrap_or("(no message)");
+        return Err(format!("the run under callgrind failed: {last}"));
     }
     let text = std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))?;
-    parse_totals(&text).ok_or_else(|| format!("{}: no `totals:` line", file.display()))
+    match parse_totals(&text) {
+        None => Err(format!("{}: no `totals:` line", file.display())),
+        // Nothing counted: the toggle's function name matched no function (renamed, or
+        // inlined into its caller).
+        Some(0) => Err(format!(
+            "{}: no instructions counted inside `Simulation::run_with`",
+            file.display()
+        )),
+        Some(n) => {
+            let (sim_time_s, macro_steps) = simulated(&dir.join("runs"), scenario)?;
+            Ok(Count {
+                instructions: n,
+                sim_time_s,
+                macro_steps,
+            })
+        }
+    }
+}
+
+/// Simulated time (s) and macro steps of the run whose summary is
+/// `runs/<scenario>.summary.json`; a summary that lists `case_summaries` (`force-fight`)
+/// stands for the sum over those.
+fn simulated(runs: &std::path::Path, scenario: &str) -> Result<(f64, u64), String> {
+    let read = |name: &str| -> Result<Json, String> {
+        let path = runs.join(name);
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
+    };
+    let one = |j: &Json, name: &str| -> Result<(f64, u64), String> {
+        match (j["sim_time_s"].as_f64(), j["macro_steps"].as_u64()) {
+            (Some(t), Some(n)) => Ok((t, n)),
+            _ => Err(format!("{name}: no sim_time_s or macro_steps")),
+        }
+    };
+    let name = format!("{scenario}.summary.json");
+    let top = read(&name)?;
+    match top["case_summaries"].as_array() {
+        None => one(&top, &name),
+        Some(cases) => cases.iter().try_fold((0.0, 0), |(t, n), c| {
+            let case = c
+                .as_str()
+                .ok_or_else(|| format!("{name}: a case summary is not a name"))?;
+            let (dt, dn) = one(&read(case)?, case)?;
+            Ok((t + dt, n + dn))
+        }),
+    }
 }
 
 /// The instruction count of a callgrind file's `totals:` line (the first event is `Ir`).
@@ -333,6 +403,35 @@ mod tests {
         let s = "events: Ir\nfn=(1) main\n0 5\nsummary: 164820820\ntotals: 164820820\n";
         assert_eq!(super::parse_totals(s), Some(164_820_820));
         assert_eq!(super::parse_totals("events: Ir\n"), None);
+    }
+
+    #[test]
+    fn simulated_time_sums_the_cases() {
+        let dir = std::env::temp_dir().join(format!("xtask-bench-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let w = |name: &str, text: &str| std::fs::write(dir.join(name), text).unwrap();
+        w(
+            "one.summary.json",
+            r#"{"sim_time_s": 38.7, "macro_steps": 1934}"#,
+        );
+        w(
+            "ff.summary.json",
+            r#"{"case_summaries": ["ff-a.summary.json", "ff-b.summary.json"]}"#,
+        );
+        w(
+            "ff-a.summary.json",
+            r#"{"sim_time_s": 150.0, "macro_steps": 15000}"#,
+        );
+        w(
+            "ff-b.summary.json",
+            r#"{"sim_time_s": 120.5, "macro_steps": 12050}"#,
+        );
+        w("bad.summary.json", r#"{"sim_time_s": 1.0}"#);
+        assert_eq!(super::simulated(&dir, "one"), Ok((38.7, 1934)));
+        assert_eq!(super::simulated(&dir, "ff"), Ok((270.5, 27050)));
+        assert!(super::simulated(&dir, "bad").is_err());
+        assert!(super::simulated(&dir, "missing").is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

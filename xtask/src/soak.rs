@@ -8,7 +8,7 @@ use crate::package::{root, target_dir};
 use std::process::Command;
 
 /// Make sure valgrind is there (Debian package `valgrind`; installed with apt when missing).
-pub fn ensure_valgrind() -> Result<(), String> {
+pub(crate) fn ensure_valgrind() -> Result<(), String> {
     let have = Command::new("valgrind")
         .arg("--version")
         .output()

@@ -473,7 +473,8 @@ pub struct Reference {
     pub min_airspeed: f64,
 }
 
-/// The six coefficients of one evaluation.
+/// The six coefficients of one evaluation (the three moment coefficients are NaN after an
+/// evaluation of [`Part::Forces`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Coefficients {
     /// Lift coefficient (in ground effect if active).
@@ -538,7 +539,7 @@ pub enum Part {
 
 /// Far-field bound of the Phillips & Hunsaker ground effect for one parameter set:
 /// from `h_over_b` ≥ `hb_far` the correlations round to exactly (ζ_L, ζ_D) = (1, 1)
-/// in `f64`, so [`AeroModel::coefficients`] skips their nine `powf` and three `exp`.
+/// in `f64`, so [`AeroModel::coefficients_of`] skips their nine `powf` and three `exp`.
 /// A cache (rebuilt when the parameters change); equal for every comparison.
 #[derive(Debug, Clone, Copy, Default)]
 struct FarField {
@@ -674,7 +675,8 @@ impl AeroModel {
         self.loads_trig(c, qbar, [ca, sa, cb, sb], cg)
     }
 
-    /// [`AeroModel::loads`] from (cos α, sin α, cos β, sin β).
+    /// [`AeroModel::loads`] from (cos α, sin α, cos β, sin β). The force needs only CL, CD
+    /// and CY; the moment is NaN when the moment coefficients are (see [`Part::Forces`]).
     #[inline]
     pub fn loads_trig(
         &self,

@@ -253,9 +253,11 @@ impl Airframe {
         compute_loads(self, s, m, None, Part::All)
     }
 
-    /// Specific force at the CG (m/s², body axes): the aerodynamic, propulsive and
-    /// external forces of [`Airframe::load_breakdown`] over the mass, bit for bit, without
-    /// evaluating the moments.
+    /// Specific force at the CG (m/s², body axes), what an ideal accelerometer there
+    /// measures: the aerodynamic and propulsive forces of [`Airframe::load_breakdown`] plus
+    /// the external force (`external.force`, e.g. the gear's), over the mass; gravity is
+    /// not part of it. Equal bit for bit to that sum from [`Airframe::load_breakdown`], but
+    /// the moment terms are not evaluated.
     pub fn specific_force(&mut self, s: &RigidBodyState, m: &MassProps) -> Vec3 {
         let b = compute_loads(self, s, m, None, Part::Forces);
         (b.aero_force + b.thrust_force + self.external.force) / m.mass
@@ -713,6 +715,13 @@ mod specific_force_tests {
                 );
             }
             assert!(b.aero_moment.norm() > 0.0);
+            // The forces-only evaluation leaves the moments out (NaN), not at zero.
+            let f = compute_loads(&mut af, &s, &m, None, Part::Forces);
+            assert!(f.coeffs.c_roll.is_nan() && f.coeffs.cm.is_nan() && f.coeffs.cn.is_nan());
+            assert!(f.aero_moment.x.is_nan() && f.thrust_moment.y.is_nan());
+            assert_eq!(f.coeffs.cl.to_bits(), b.coeffs.cl.to_bits());
+            assert_eq!(f.coeffs.cd.to_bits(), b.coeffs.cd.to_bits());
+            assert_eq!(f.coeffs.cy.to_bits(), b.coeffs.cy.to_bits());
         }
     }
 }
