@@ -147,6 +147,18 @@ impl Log {
     pub fn warning(&mut self, msg: impl Into<String>) {
         self.pending.push((LogLevel::Warning, msg.into()));
     }
+    /// Number of messages recorded and not yet passed on.
+    pub fn len(&self) -> usize {
+        self.pending.len()
+    }
+    /// True if no message is waiting.
+    pub fn is_empty(&self) -> bool {
+        self.pending.is_empty()
+    }
+    /// The messages recorded and not yet passed on, oldest first.
+    pub fn messages(&self) -> impl Iterator<Item = (LogLevel, &str)> {
+        self.pending.iter().map(|(l, m)| (*l, m.as_str()))
+    }
 }
 
 /// What a model knows at instantiation.

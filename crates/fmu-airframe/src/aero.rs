@@ -214,6 +214,8 @@ pub struct Term {
     multiply: Vec<Var>,
     table: Table,
     form: Form,
+    /// A clamp of `table` was already reported ([`AeroModel::report_new_clamps`]).
+    clamp_reported: bool,
 }
 
 /// How a [`Term`] is evaluated: its table part and its factors, resolved at construction
@@ -285,6 +287,7 @@ impl Term {
                 table: table_part,
                 factors,
             },
+            clamp_reported: false,
         }
     }
 
@@ -716,10 +719,24 @@ impl AeroModel {
         (f, m)
     }
 
-    /// Read and clear the clamping flags of every table; returns the names of the
-    /// terms whose tables were evaluated outside their axes.
-    pub fn take_clamped(&mut self) -> Vec<String> {
-        let mut out = Vec::new();
+    /// True if a table of any term was evaluated outside its axes since the flags were
+    /// last cleared ([`AeroModel::clear_clamped`], [`AeroModel::report_new_clamps`]);
+    /// reads the flags only, cheap enough for every step.
+    pub fn any_clamped(&self) -> bool {
+        [
+            &self.cl,
+            &self.cd,
+            &self.cy,
+            &self.c_roll,
+            &self.cm,
+            &self.cn,
+        ]
+        .iter()
+        .any(|list| list.iter().any(|t| t.table.clamped()))
+    }
+
+    /// Clear the clamping flags of every table (without allocating).
+    pub fn clear_clamped(&mut self) {
         for list in [
             &mut self.cl,
             &mut self.cd,
@@ -729,12 +746,31 @@ impl AeroModel {
             &mut self.cn,
         ] {
             for t in list.iter_mut() {
-                if t.table.take_clamped() {
-                    out.push(t.name.clone());
+                t.table.take_clamped();
+            }
+        }
+    }
+
+    /// Clear the clamping flags of every table and call `report` with each term whose
+    /// table was evaluated outside its axes since the flags were last cleared and that
+    /// has not been reported before: each term is reported once in the model's life.
+    /// Allocates nothing itself (what `report` does is up to it).
+    pub fn report_new_clamps(&mut self, mut report: impl FnMut(&Term)) {
+        for list in [
+            &mut self.cl,
+            &mut self.cd,
+            &mut self.cy,
+            &mut self.c_roll,
+            &mut self.cm,
+            &mut self.cn,
+        ] {
+            for t in list.iter_mut() {
+                if t.table.take_clamped() && !t.clamp_reported {
+                    t.clamp_reported = true;
+                    report(t);
                 }
             }
         }
-        out
     }
 }
 

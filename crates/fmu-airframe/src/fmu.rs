@@ -258,6 +258,26 @@ impl AirframeFmu {
 }
 
 impl Sim {
+    /// Warn once per aerodynamic term whose table was looked up outside its breakpoints
+    /// (the flags are cleared; a term already reported stays silent). The only formatting
+    /// and allocation of a step, and only on a step that first clamps a term at an
+    /// airspeed of at least the aerodynamic model's `min_airspeed` (slower, the clamps are
+    /// cleared silently, see `do_step`).
+    fn report_clamps(&mut self, t: f64, log: &mut Log) {
+        let aircraft = &mut self.af.aircraft;
+        let name = aircraft.name.as_str();
+        aircraft.aero.report_new_clamps(|term| {
+            let inputs: Vec<&str> = term.inputs().iter().map(|v| v.name()).collect();
+            log.warning(format!(
+                "aerodynamic table {}({}) of `{name}` was looked up outside its breakpoints \
+                 in the step ending at t = {t:.3} s: the inputs are held at the table's end \
+                 breakpoints (no extrapolation). Reported once per term and run.",
+                term.name(),
+                inputs.join(", ")
+            ));
+        });
+    }
+
     /// Copy the inputs into the physics (controls, gear loads, wind).
     fn apply_inputs(&mut self, v: &Values) {
         let (de, dthr) = if self.cfg.relative_to_trim {
@@ -523,6 +543,10 @@ impl CoSimModel for AirframeFmu {
         let mut sim = Box::new(self.build(&cfg).map_err(err)?);
         sim.apply_inputs(v);
         sim.initialise(v, log)?;
+        // The trim's search may have looked up the tables far from the trimmed state:
+        // those clamps are not the flight's. A clamp at the trimmed state itself is
+        // flagged again by the first step.
+        sim.af.aircraft.aero.clear_clamped();
         sim.apply_inputs(v); // the trim offsets are known now
         sim.write_outputs(v)?;
         self.sim = Some(sim);
@@ -532,9 +556,9 @@ impl CoSimModel for AirframeFmu {
     fn do_step(
         &mut self,
         v: &mut Values,
-        _t: f64,
+        t: f64,
         h: f64,
-        _log: &mut Log,
+        log: &mut Log,
     ) -> Result<StepOk, FmuError> {
         let sim = self
             .sim
@@ -544,6 +568,15 @@ impl CoSimModel for AirframeFmu {
         let n = ((h / sim.cfg.dt) - 1e-9).ceil().max(1.0) as usize;
         sim.af.step(h, n);
         sim.write_outputs(v)?;
+        if sim.af.aircraft.aero.any_clamped() {
+            if sim.out.tas < sim.af.aircraft.aero.reference.min_airspeed {
+                // Nearly at rest in the air mass α and β are those of a vanishing air
+                // velocity, any angle at all, and the dynamic pressure is nil: no notice.
+                sim.af.aircraft.aero.clear_clamped();
+            } else {
+                sim.report_clamps(t + h, log);
+            }
+        }
         Ok(StepOk::Continue)
     }
 }

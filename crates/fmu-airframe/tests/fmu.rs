@@ -225,3 +225,47 @@ fn save_restore_is_bit_exact() {
     let b = run(&mut m2, &mut v2, t);
     assert_eq!(a, b);
 }
+
+/// Issue 3: a table looked up outside its breakpoints is clamped "with a warning once". A
+/// trimmed cruise warns of nothing; a 150 m/s updraft (α beyond the tables' 30°) warns once
+/// for each clamped term, not again on later steps, and names the term and its inputs.
+#[test]
+fn clamped_aero_tables_are_reported_once_per_term() {
+    let clamp_notices = |h: &Harness<AirframeFmu>| -> Vec<String> {
+        h.messages()
+            .iter()
+            .filter(|m| m.contains("outside its breakpoints"))
+            .cloned()
+            .collect()
+    };
+    let mut h = harness();
+    h.init(0.0, None).unwrap();
+    for _ in 0..50 {
+        h.step(0.02).unwrap();
+    }
+    assert!(clamp_notices(&h).is_empty(), "{:?}", clamp_notices(&h));
+    // The air moves up at 150 m/s: the aircraft meets it at α ≈ 35°.
+    h.set_real("wind.d", -150.0).unwrap();
+    h.step(0.02).unwrap();
+    let first = clamp_notices(&h);
+    assert!(!first.is_empty(), "no clamping notice: {:?}", h.messages());
+    assert!(
+        first.iter().any(|m| m.contains("CL_clean(alpha, mach)")),
+        "{first:?}"
+    );
+    assert!(first.iter().all(|m| m.contains("t = 1.02")), "{first:?}");
+    for _ in 0..20 {
+        h.step(0.02).unwrap();
+    }
+    let later = clamp_notices(&h);
+    // Each term once: nothing new for the terms already reported.
+    let mut names: Vec<&str> = later
+        .iter()
+        .map(|m| m.split(" of `").next().unwrap_or(""))
+        .collect();
+    let n = names.len();
+    names.sort();
+    names.dedup();
+    assert_eq!(names.len(), n, "a term was reported twice: {later:?}");
+    assert!(later.len() >= first.len());
+}

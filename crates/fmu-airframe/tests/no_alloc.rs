@@ -53,13 +53,65 @@ fn do_step_does_not_allocate() {
         m.exit_initialization(&mut v, 0.0, &mut log).unwrap();
         v.real[vr::GEAR_FZ as usize] = -1000.0;
         v.real[vr::WIND_E as usize] = 5.0;
-        COUNT.with(|c| c.set(Some(0)));
         let mut t = 0.0;
-        for _ in 0..100 {
+        for k in 0..100 {
+            let logged = log.len();
+            COUNT.with(|c| c.set(Some(0)));
             m.do_step(&mut v, t, 0.02, &mut log).unwrap();
+            let n = COUNT.with(|c| c.replace(None)).unwrap();
             t += 0.02;
+            // The one exception: a step that writes a notice (a table clamped for the
+            // first time in the run) formats it.
+            if log.len() == logged {
+                assert_eq!(n, 0, "init.mode {mode}: {n} allocations in step {k}");
+            }
         }
-        let n = COUNT.with(|c| c.replace(None)).unwrap();
-        assert_eq!(n, 0, "init.mode {mode}: {n} allocations in 100 steps");
     }
+}
+
+/// The exception above is rare: a run that clamps its tables on every step (the aircraft
+/// at rest on the runway with no gear to hold it falls, and its angle of attack leaves the
+/// tables) allocates only on the steps that report a term for the first time, and reports
+/// each term once.
+#[test]
+fn clamping_notices_are_the_only_allocations_and_come_once_per_term() {
+    let mut v = Values {
+        real: vec![],
+        int: vec![],
+        boolean: vec![],
+        string: vec![],
+    };
+    let mut m = fresh(&mut v);
+    v.int[ivr::INIT_MODE as usize] = 2;
+    let mut log = Log::default();
+    m.exit_initialization(&mut v, 0.0, &mut log).unwrap();
+    let before = log.len();
+    let (mut t, mut allocating_steps, mut notices) = (0.0, 0, 0);
+    for _ in 0..300 {
+        let logged = log.len();
+        COUNT.with(|c| c.set(Some(0)));
+        m.do_step(&mut v, t, 0.02, &mut log).unwrap();
+        let n = COUNT.with(|c| c.replace(None)).unwrap();
+        t += 0.02;
+        if n > 0 {
+            allocating_steps += 1;
+            assert!(log.len() > logged, "{n} allocations without a notice");
+        }
+        notices += log.len() - logged;
+    }
+    let texts: Vec<&str> = log.messages().skip(before).map(|(_, m)| m).collect();
+    assert!(
+        notices > 0 && allocating_steps > 0,
+        "nothing clamped: {texts:?}"
+    );
+    assert!(allocating_steps <= notices);
+    let mut terms: Vec<&str> = texts
+        .iter()
+        .filter_map(|m| m.strip_prefix("aerodynamic table "))
+        .map(|m| m.split(' ').next().unwrap_or(""))
+        .collect();
+    assert_eq!(terms.len(), notices, "{texts:?}");
+    terms.sort();
+    terms.dedup();
+    assert_eq!(terms.len(), notices, "a term reported twice: {texts:?}");
 }

@@ -227,7 +227,9 @@ impl Default for FcsParams {
             weight_to_thrust: 2.7,
             phi_max: 45.0 * DEG,
             flap_takeoff: 10.0 * DEG,
-            flap_landing: 35.0 * DEG,
+            // CeRAS CSR-01 mission: landing flap 30° (aircraft-data.md, CeRAS); also the
+            // last flap breakpoint of the A320 aero tables, which held 35° at 30° anyway.
+            flap_landing: 30.0 * DEG,
             turn_time: 50.0,
             turn_angle: 45.0 * DEG,
             taxi_in: true,
