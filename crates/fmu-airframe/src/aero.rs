@@ -214,8 +214,6 @@ pub struct Term {
     multiply: Vec<Var>,
     table: Table,
     form: Form,
-    /// A clamp of `table` was already reported ([`AeroModel::report_new_clamps`]).
-    clamp_reported: bool,
 }
 
 /// How a [`Term`] is evaluated: its table part and its factors, resolved at construction
@@ -287,7 +285,6 @@ impl Term {
                 table: table_part,
                 factors,
             },
-            clamp_reported: false,
         }
     }
 
@@ -719,22 +716,6 @@ impl AeroModel {
         (f, m)
     }
 
-    /// True if a table of any term was evaluated outside its axes since the flags were
-    /// last cleared ([`AeroModel::clear_clamped`], [`AeroModel::report_new_clamps`]);
-    /// reads the flags only, cheap enough for every step.
-    pub fn any_clamped(&self) -> bool {
-        [
-            &self.cl,
-            &self.cd,
-            &self.cy,
-            &self.c_roll,
-            &self.cm,
-            &self.cn,
-        ]
-        .iter()
-        .any(|list| list.iter().any(|t| t.table.clamped()))
-    }
-
     /// Clear the clamping flags of every table (without allocating).
     pub fn clear_clamped(&mut self) {
         for list in [
@@ -765,8 +746,7 @@ impl AeroModel {
             &mut self.cn,
         ] {
             for t in list.iter_mut() {
-                if t.table.take_clamped() && !t.clamp_reported {
-                    t.clamp_reported = true;
+                if t.table.take_first_clamp() {
                     report(t);
                 }
             }

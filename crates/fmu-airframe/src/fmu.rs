@@ -543,12 +543,12 @@ impl CoSimModel for AirframeFmu {
         let mut sim = Box::new(self.build(&cfg).map_err(err)?);
         sim.apply_inputs(v);
         sim.initialise(v, log)?;
+        sim.apply_inputs(v); // the trim offsets are known now
+        sim.write_outputs(v)?;
         // The trim's search may have looked up the tables far from the trimmed state:
         // those clamps are not the flight's. A clamp at the trimmed state itself is
         // flagged again by the first step.
         sim.af.aircraft.aero.clear_clamped();
-        sim.apply_inputs(v); // the trim offsets are known now
-        sim.write_outputs(v)?;
         self.sim = Some(sim);
         Ok(())
     }
@@ -566,9 +566,12 @@ impl CoSimModel for AirframeFmu {
             .ok_or_else(|| err("Airframe: do_step before initialisation"))?;
         sim.apply_inputs(v);
         let n = ((h / sim.cfg.dt) - 1e-9).ceil().max(1.0) as usize;
+        let clamps = crate::table::clamp_count();
         sim.af.step(h, n);
         sim.write_outputs(v)?;
-        if sim.af.aircraft.aero.any_clamped() {
+        // Did a table clamp in this step? The per-thread count answers that in O(1); only
+        // then are the tables' flags visited.
+        if crate::table::clamp_count() != clamps {
             if sim.out.tas < sim.af.aircraft.aero.reference.min_airspeed {
                 // Nearly at rest in the air mass α and β are those of a vanishing air
                 // velocity, any angle at all, and the dynamic pressure is nil: no notice.

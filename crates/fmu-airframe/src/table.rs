@@ -8,12 +8,30 @@
 //! [`Table::take_clamped`], so a run can report "table X was clamped" once instead
 //! of every step.
 //!
+//! The flags say *which* table clamped; [`clamp_count`] says in O(1) *whether* any did: a
+//! per-thread count of clamped look-ups, which a caller reads before and after a call (an
+//! airframe step, say) instead of visiting every table's flag after each one.
+//!
 //! Each axis keeps the bracket index of the previous look-up. Simulation inputs
 //! change slowly from step to step, so the search starts from that bracket and
 //! walks at most a few cells; only a jump falls back to a binary search. Nothing
 //! is allocated in a look-up.
 
+use std::cell::Cell;
 use std::fmt;
+
+thread_local! {
+    /// Clamped look-ups of any table on this thread (wrapping).
+    static CLAMPS: Cell<u64> = const { Cell::new(0) };
+}
+
+/// Number of look-ups on this thread so far that clamped an input at a table's edge (of any
+/// table; wrapping). Two readings that differ bracket a call in which some table clamped;
+/// which one, its [`Table::clamped`] flag tells. A count per thread, so readings around a
+/// call made on one thread see that call's clamps and no other thread's.
+pub fn clamp_count() -> u64 {
+    CLAMPS.with(Cell::get)
+}
 
 /// Largest number of axes a table may have (2^6 = 64 corner values per look-up).
 pub const MAX_DIMS: usize = 6;
@@ -67,6 +85,8 @@ pub struct Table {
     strides: [usize; MAX_DIMS],
     bracket: [usize; MAX_DIMS],
     clamped: bool,
+    /// [`Table::take_first_clamp`] has returned true.
+    clamp_taken: bool,
 }
 
 impl Table {
@@ -111,6 +131,7 @@ impl Table {
             strides,
             bracket: [0; MAX_DIMS],
             clamped: false,
+            clamp_taken: false,
         })
     }
 
@@ -122,6 +143,7 @@ impl Table {
             strides: [0; MAX_DIMS],
             bracket: [0; MAX_DIMS],
             clamped: false,
+            clamp_taken: false,
         }
     }
 
@@ -150,6 +172,14 @@ impl Table {
         std::mem::take(&mut self.clamped)
     }
 
+    /// Read and clear the clamping flag like [`Table::take_clamped`], but true only the first
+    /// time a clamp is taken in the table's life (to report each table once).
+    pub fn take_first_clamp(&mut self) -> bool {
+        let first = self.take_clamped() && !self.clamp_taken;
+        self.clamp_taken |= first;
+        first
+    }
+
     /// Find the lower bracket index on axis `a` and the interpolation fraction.
     #[inline]
     fn locate(&mut self, a: usize, x: f64) -> (usize, f64) {
@@ -167,6 +197,12 @@ impl Table {
         self.locate_search(a, x)
     }
 
+    /// Raise the sticky flag and count the clamp ([`clamp_count`]); off the hot path.
+    fn mark_clamped(&mut self) {
+        self.clamped = true;
+        CLAMPS.with(|c| c.set(c.get().wrapping_add(1)));
+    }
+
     /// [`Table::locate`] when the cached bracket misses.
     #[inline(never)]
     fn locate_search(&mut self, a: usize, x: f64) -> (usize, f64) {
@@ -174,20 +210,20 @@ impl Table {
         let n = axis.len();
         if n == 1 {
             if x != axis[0] {
-                self.clamped = true;
+                self.mark_clamped();
             }
             return (0, 0.0);
         }
         if x.is_nan() || x <= axis[0] {
             if x < axis[0] || x.is_nan() {
-                self.clamped = true;
+                self.mark_clamped();
             }
             self.bracket[a] = 0;
             return (0, 0.0);
         }
         if x >= axis[n - 1] {
             if x > axis[n - 1] {
-                self.clamped = true;
+                self.mark_clamped();
             }
             self.bracket[a] = n - 2;
             return (n - 2, 1.0);
@@ -345,6 +381,40 @@ mod tests {
         assert!(!t.clamped());
         assert_eq!(t.eval(&[-1.0]), 0.0);
         assert!(t.clamped());
+        // The first clamp taken is the first; later ones clear the flag but are not.
+        assert!(t.take_first_clamp());
+        assert!(!t.clamped() && !t.take_first_clamp());
+        t.eval(&[9.0]);
+        assert!(!t.take_first_clamp() && !t.clamped());
+    }
+
+    /// The per-thread count moves exactly with the clamped look-ups: not for look-ups inside
+    /// the axes or on their end breakpoints, once per clamped look-up (also a NaN, also a
+    /// one-point axis), whatever the flags; and not for another thread's clamps.
+    #[test]
+    fn the_clamp_count_counts_clamped_look_ups_on_this_thread() {
+        let mut t = Table::new(vec![vec![0.0, 1.0, 3.0]], vec![0.0, 10.0, 30.0]).unwrap();
+        let mut single = Table::new(vec![vec![2.0]], vec![7.0]).unwrap();
+        let c0 = clamp_count();
+        for x in [0.0, 0.5, 2.9, 3.0, 1.0] {
+            t.eval(&[x]);
+        }
+        single.eval(&[2.0]);
+        assert_eq!(clamp_count(), c0);
+        t.eval(&[3.5]);
+        t.eval(&[-0.1]);
+        t.eval(&[f64::NAN]);
+        single.eval(&[2.5]);
+        assert_eq!(clamp_count(), c0 + 4);
+        assert!(t.take_clamped() && single.take_clamped());
+        std::thread::spawn(|| {
+            let mut u = Table::new(vec![vec![0.0, 1.0]], vec![0.0, 1.0]).unwrap();
+            u.eval(&[9.0]);
+            assert!(clamp_count() >= 1);
+        })
+        .join()
+        .unwrap();
+        assert_eq!(clamp_count(), c0 + 4);
     }
 
     #[test]
