@@ -28,7 +28,8 @@ pub mod variables;
 
 pub use instance::{Instance, LOG_CATEGORIES, check_model, model_guid};
 pub use model::{
-    CoSimModel, DefaultExperiment, FmuError, InstantiateContext, Log, ModelInfo, StepOk, Values,
+    CoSimModel, DefaultExperiment, FmuError, InstantiateContext, Log, LogLevel, ModelInfo, StepOk,
+    Values,
 };
 pub use snapshot;
 pub use variables::{

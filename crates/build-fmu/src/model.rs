@@ -132,14 +132,14 @@ pub struct Log {
 /// Level of a model message; mapped to the FMI log categories.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LogLevel {
-    /// `logEvents`: mode switches, clamping notices.
+    /// `logEvents`: mode switches, trim results.
     Event,
     /// `logStatusWarning`.
     Warning,
 }
 
 impl Log {
-    /// Record an event (flight-state change, table clamped, ...).
+    /// Record an event (flight-state change, trim result, ...).
     pub fn event(&mut self, msg: impl Into<String>) {
         self.pending.push((LogLevel::Event, msg.into()));
     }

@@ -10,7 +10,10 @@
 //!   A failed trim is an `FmuError::Error` that names the condition and the reason.
 //! - `do_step` holds the inputs over the step (zero-order hold), sub-steps RK4 at
 //!   most `solver.dt` long and writes every output from the state at `t + h`; nothing
-//!   allocates.
+//!   allocates, but for the warning the first time an aerodynamic table clamps a term
+//!   (once per term and run, at an airspeed of at least `min_airspeed` at the end of the
+//!   step). The reporting state belongs to the model: `fmi2SetFMUstate` brings back that
+//!   of the saved state, and a deserialized state reports every term anew.
 
 use std::path::Path;
 use std::sync::Arc;
@@ -568,18 +571,21 @@ impl CoSimModel for AirframeFmu {
         let n = ((h / sim.cfg.dt) - 1e-9).ceil().max(1.0) as usize;
         let clamps = crate::table::clamp_count();
         sim.af.step(h, n);
-        sim.write_outputs(v)?;
+        let written = sim.write_outputs(v);
         // Did a table clamp in this step? The per-thread count answers that in O(1); only
-        // then are the tables' flags visited.
+        // then are the tables' flags visited. Also before a diverged step's error, whose
+        // non-finite inputs clamp the tables: the notice says which.
         if crate::table::clamp_count() != clamps {
             if sim.out.tas < sim.af.aircraft.aero.reference.min_airspeed {
-                // Nearly at rest in the air mass α and β are those of a vanishing air
-                // velocity, any angle at all, and the dynamic pressure is nil: no notice.
+                // Below `min_airspeed` (at the end of the step) α and β are those of a
+                // nearly vanishing air velocity, any angle at all, and the dynamic pressure
+                // is nil: no notice.
                 sim.af.aircraft.aero.clear_clamped();
             } else {
                 sim.report_clamps(t + h, log);
             }
         }
+        written?;
         Ok(StepOk::Continue)
     }
 }

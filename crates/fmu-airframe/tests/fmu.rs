@@ -267,5 +267,8 @@ fn clamped_aero_tables_are_reported_once_per_term() {
     names.sort();
     names.dedup();
     assert_eq!(names.len(), n, "a term was reported twice: {later:?}");
-    assert!(later.len() >= first.len());
+    assert!(
+        later.iter().all(|m| m.starts_with("[logStatusWarning]")),
+        "{later:?}"
+    );
 }

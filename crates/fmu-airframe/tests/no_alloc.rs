@@ -86,25 +86,32 @@ fn clamping_notices_are_the_only_allocations_and_come_once_per_term() {
     let mut log = Log::default();
     m.exit_initialization(&mut v, 0.0, &mut log).unwrap();
     let before = log.len();
-    let (mut t, mut allocating_steps, mut notices) = (0.0, 0, 0);
+    let (mut t, mut notices, mut silent_clamping_steps) = (0.0, 0, 0);
     for _ in 0..300 {
         let logged = log.len();
+        let clamps = fmu_airframe::table::clamp_count();
         COUNT.with(|c| c.set(Some(0)));
         m.do_step(&mut v, t, 0.02, &mut log).unwrap();
         let n = COUNT.with(|c| c.replace(None)).unwrap();
         t += 0.02;
         if n > 0 {
-            allocating_steps += 1;
             assert!(log.len() > logged, "{n} allocations without a notice");
+        }
+        if log.len() == logged && fmu_airframe::table::clamp_count() != clamps {
+            silent_clamping_steps += 1;
         }
         notices += log.len() - logged;
     }
     let texts: Vec<&str> = log.messages().skip(before).map(|(_, m)| m).collect();
+    assert!(notices > 0, "nothing clamped: {texts:?}");
+    // The tables went on clamping after their terms were reported, without a notice or
+    // an allocation.
+    assert!(silent_clamping_steps > 100, "{silent_clamping_steps}");
     assert!(
-        notices > 0 && allocating_steps > 0,
-        "nothing clamped: {texts:?}"
+        log.messages()
+            .skip(before)
+            .all(|(level, _)| level == build_fmu::LogLevel::Warning)
     );
-    assert!(allocating_steps <= notices);
     let mut terms: Vec<&str> = texts
         .iter()
         .filter_map(|m| m.strip_prefix("aerodynamic table "))
