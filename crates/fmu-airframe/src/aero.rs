@@ -716,19 +716,24 @@ impl AeroModel {
         (f, m)
     }
 
-    /// Clear the clamping flags of every table (without allocating).
-    pub fn clear_clamped(&mut self) {
-        for list in [
+    /// Every term of the six coefficients, CL first, Cn last.
+    fn terms_mut(&mut self) -> impl Iterator<Item = &mut Term> {
+        [
             &mut self.cl,
             &mut self.cd,
             &mut self.cy,
             &mut self.c_roll,
             &mut self.cm,
             &mut self.cn,
-        ] {
-            for t in list.iter_mut() {
-                t.table.take_clamped();
-            }
+        ]
+        .into_iter()
+        .flat_map(|list| list.iter_mut())
+    }
+
+    /// Clear the clamping flags of every table (without allocating).
+    pub fn clear_clamped(&mut self) {
+        for t in self.terms_mut() {
+            t.table.take_clamped();
         }
     }
 
@@ -737,18 +742,9 @@ impl AeroModel {
     /// has not been reported before: each term is reported once in the model's life.
     /// Allocates nothing itself (what `report` does is up to it).
     pub fn report_new_clamps(&mut self, mut report: impl FnMut(&Term)) {
-        for list in [
-            &mut self.cl,
-            &mut self.cd,
-            &mut self.cy,
-            &mut self.c_roll,
-            &mut self.cm,
-            &mut self.cn,
-        ] {
-            for t in list.iter_mut() {
-                if t.table.take_first_clamp() {
-                    report(t);
-                }
+        for t in self.terms_mut() {
+            if t.table.take_first_clamp() {
+                report(t);
             }
         }
     }
