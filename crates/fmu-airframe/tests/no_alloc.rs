@@ -8,14 +8,15 @@ use fmu_airframe::AirframeFmu;
 use fmu_airframe::fmu::resources_dir_of_workspace;
 use fmu_airframe::variables::{VARIABLES, ivr, vr};
 
-fn fresh(values: &mut Values) -> AirframeFmu {
+/// A freshly instantiated FMU and its value store at the start values.
+fn fresh() -> (AirframeFmu, Values) {
     let ctx = InstantiateContext {
         instance_name: "t".into(),
         resources: Some(resources_dir_of_workspace()),
     };
     let sizes = check_table(VARIABLES).unwrap();
-    *values = Values::from_table(VARIABLES, sizes);
-    AirframeFmu::instantiate(&ctx).unwrap()
+    let values = Values::from_table(VARIABLES, sizes);
+    (AirframeFmu::instantiate(&ctx).unwrap(), values)
 }
 
 /// Counts allocations made on threads that switched counting on.
@@ -41,13 +42,7 @@ static ALLOC: Counting = Counting;
 #[test]
 fn do_step_does_not_allocate() {
     for mode in [1, 2, 3] {
-        let mut v = Values {
-            real: vec![],
-            int: vec![],
-            boolean: vec![],
-            string: vec![],
-        };
-        let mut m = fresh(&mut v);
+        let (mut m, mut v) = fresh();
         v.int[ivr::INIT_MODE as usize] = mode;
         let mut log = Log::default();
         m.exit_initialization(&mut v, 0.0, &mut log).unwrap();
@@ -75,13 +70,7 @@ fn do_step_does_not_allocate() {
 /// each term once.
 #[test]
 fn clamping_notices_are_the_only_allocations_and_come_once_per_term() {
-    let mut v = Values {
-        real: vec![],
-        int: vec![],
-        boolean: vec![],
-        string: vec![],
-    };
-    let mut m = fresh(&mut v);
+    let (mut m, mut v) = fresh();
     v.int[ivr::INIT_MODE as usize] = 2;
     let mut log = Log::default();
     m.exit_initialization(&mut v, 0.0, &mut log).unwrap();
