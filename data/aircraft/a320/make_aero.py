@@ -209,10 +209,10 @@ breakpoints = [[0.0, 0.1745, 0.349, 0.5236, 0.8727]]
 values = [0.0, 0.006, 0.015, 0.027, 0.055]
 
 [[CD]]
-name = "elevator"             # trim drag 0.1 de^2 [E]
+name = "elevator"             # trim drag 0.1 de^2 [E], over the actuator travel (+-30 deg)
 inputs = ["elevator"]
-breakpoints = [[-0.52, -0.26, 0.0, 0.26, 0.52]]
-values = [0.027, 0.0068, 0.0, 0.0068, 0.027]
+breakpoints = [[-0.5236, -0.26, 0.0, 0.26, 0.5236]]
+values = [0.0274, 0.0068, 0.0, 0.0068, 0.0274]
 
 [[CD]]
 name = "beta"                 # sideslip drag (JSBSim A320 CDbeta 0.2 per rad, applied as 0.2 |beta|) [E]
