@@ -613,11 +613,17 @@ impl Mul for Quat {
 }
 
 /// Wrap an angle (rad) into (−π, π].
+///
+/// An angle already in (−π, π] comes back unchanged, bit for bit: the remainder `a % 2π` is
+/// exact, and 2π is added or subtracted only to an angle outside the interval.
+#[inline]
 pub fn wrap_pi(a: f64) -> f64 {
-    let t = core::f64::consts::TAU;
-    let mut r = a.rem_euclid(t);
-    if r > core::f64::consts::PI {
-        r -= t;
+    use core::f64::consts::{PI, TAU};
+    let mut r = a % TAU;
+    if r > PI {
+        r -= TAU;
+    } else if r <= -PI {
+        r += TAU;
     }
     r
 }
@@ -741,5 +747,14 @@ mod tests {
         ));
         assert!(close(wrap_pi(-0.1), -0.1, 1e-15));
         assert!(close(wrap_2pi(-0.1), core::f64::consts::TAU - 0.1, 1e-15));
+        // Inside (−π, π] the angle is returned exactly, also tiny negative ones (adding and
+        // subtracting 2π would round −1e-20 to 0), and the ends map into the interval.
+        use core::f64::consts::PI;
+        for a in [-1e-20, -3.0, -PI + 1e-15, 0.0, 1e-300, 3.0, PI] {
+            assert_eq!(wrap_pi(a).to_bits(), a.to_bits(), "{a}");
+        }
+        assert_eq!(wrap_pi(-PI), PI);
+        assert!(close(wrap_pi(-3.0 * PI - 0.5), PI - 0.5, 1e-12));
+        assert!(close(wrap_pi(7.0), 7.0 - 2.0 * PI, 1e-15));
     }
 }

@@ -466,9 +466,12 @@ mod tests {
                 }
             }
         }
-        // One ulp of a latitude in [0.5, 2) rad is 2.2e-16 rad = 1.4 nm on the ground: that is
-        // the representable limit, reached here; typical errors are 0.
-        assert!(worst_geo < 1.5e-9, "horizontal round trip {worst_geo} m");
+        // One ulp of a latitude in [0.5, 2) rad is 2.2e-16 rad = 1.4 nm on the ground, one ulp
+        // of a longitude in [2, 4) rad 4.4e-16 rad = 2.9 nm at the equator (6.5e6 m): together
+        // 3.2 nm, the representable limit; the worst case here is 1.5 nm, typical errors are 0.
+        // (Until 2026-12-17 `wrap_pi` rounded a tiny negative longitude difference to 0 and
+        // this bound was 1.5 nm: the east error of such a point was not measured.)
+        assert!(worst_geo < 3.3e-9, "horizontal round trip {worst_geo} m");
         // The height is recovered from ECEF coordinates that carry 0.5 ulp (0.47 nm) rounding
         // each; the worst case over the grid is 2–3 ulp.
         assert!(worst_h < 4e-9, "height round trip {worst_h} m");

@@ -20,18 +20,7 @@ pub fn clamp(x: f64, lo: f64, hi: f64) -> f64 {
     }
 }
 
-/// Wrap an angle (rad) to `(-π, π]`.
-#[inline]
-pub fn wrap_pi(a: f64) -> f64 {
-    let two_pi = std::f64::consts::TAU;
-    let mut x = a % two_pi;
-    if x > std::f64::consts::PI {
-        x -= two_pi;
-    } else if x <= -std::f64::consts::PI {
-        x += two_pi;
-    }
-    x
-}
+pub use environment::linalg::wrap_pi;
 
 /// Linear interpolation of `y` over the breakpoints `xs` (clamped at both ends).
 pub fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
