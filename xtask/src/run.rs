@@ -97,7 +97,9 @@ pub const FORCE_FIGHT_CASES: [&str; 7] = [
 /// 0..6), each written as `force-fight-<case>.csv/.summary.json`, then
 /// `force-fight.summary.json` with every case's metrics under `metrics.cases` and the
 /// largest roll and heading differences from the case without deviation. Returns the report
-/// of the case without deviation, carrying the combined metrics.
+/// of the case without deviation (its series, CSV and plots), carrying the combined metrics
+/// and the timing of all seven cases together: simulated and wall time, macro steps, time
+/// in `fmi2DoStep`, and the real-time factor of the whole loop over the cases.
 fn run_force_fight(base: &Scenario, out: &std::path::Path) -> Result<master::RunReport, String> {
     use master::scenario::{Located, ParamValue};
     use serde_json::{Map, Value as Json};
@@ -166,8 +168,24 @@ fn run_force_fight(base: &Scenario, out: &std::path::Path) -> Result<master::Run
     metrics.insert("cases".into(), Json::Object(cases));
     metrics.insert("max_roll_difference_deg".into(), num(max_dphi));
     metrics.insert("max_heading_difference_deg".into(), num(max_dpsi));
+    let total = |f: fn(&master::RunReport) -> f64| reports.iter().map(f).sum::<f64>();
+    let (sim_time, wall_time) = (total(|r| r.sim_time_s), total(|r| r.wall_time_s));
+    let (loop_wall, fmu_step) = (total(|r| r.loop_wall_time_s), total(|r| r.fmu_step_time_s));
+    let macro_steps: u64 = reports.iter().map(|r| r.macro_steps).sum();
+    let overhead = (loop_wall - fmu_step).max(0.0) / macro_steps.max(1) as f64;
     let mut report = reports.swap_remove(0);
     report.scenario = base.name.clone();
+    report.sim_time_s = sim_time;
+    report.wall_time_s = wall_time;
+    report.loop_wall_time_s = loop_wall;
+    report.fmu_step_time_s = fmu_step;
+    report.macro_steps = macro_steps;
+    report.master_overhead_per_step_s = overhead;
+    report.real_time_factor = if wall_time > 0.0 {
+        sim_time / wall_time
+    } else {
+        f64::INFINITY
+    };
     report.metrics = metrics.clone();
     report.summary_path = out.join(format!("{}.summary.json", base.name));
     let summary = serde_json::json!({
