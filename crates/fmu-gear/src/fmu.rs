@@ -76,6 +76,8 @@ impl LandingGear {
         gear.anti_skid = AntiSkid::from_code(a).ok_or_else(|| {
             FmuError::Error(format!("parameter `antiskid.type`: unknown value {a}"))
         })?;
+        gear.free_air_shortcut = v.boolean[vr::FREE_AIR_SHORTCUT as usize];
+        gear.rest_shortcut = v.boolean[vr::REST_SHORTCUT as usize];
         Ok(gear)
     }
 
@@ -238,6 +240,36 @@ mod tests {
         assert!(h.real("gear.left.strut.deflection") > 0.0);
         assert!(h.boolean("gear.wow"));
         assert!(h.boolean("gear.left.wow"));
+    }
+
+    /// Sub-steps of the last 50 ms step after 2 s, with the CG at `z` (runway frame), both
+    /// brakes at `brake`, and the two shortcut parameters as given.
+    fn substeps_after_2_s(z: f64, brake: f64, free_air: bool, rest: bool) -> usize {
+        let mut h = Harness::<LandingGear>::new(Some(resources())).unwrap();
+        h.set_real("kin.rwy.z", z).unwrap();
+        h.set_reals(&["brake.left", "brake.right"], &[brake, brake])
+            .unwrap();
+        h.set_bool("numerics.free_air_shortcut", free_air).unwrap();
+        h.set_bool("numerics.rest_shortcut", rest).unwrap();
+        h.init(0.0, None).unwrap();
+        for _ in 0..40 {
+            h.step(0.05).unwrap();
+        }
+        h.model().gear.last_substeps()
+    }
+
+    #[test]
+    fn the_shortcut_parameters_switch_the_shortcuts() {
+        // 50 ms in sub-steps of at most 4 ms (the A320 data): 13.
+        let full = 13;
+        // High in the air: one step, unless the free-air shortcut is off.
+        assert_eq!(substeps_after_2_s(-50.0, 0.0, true, true), 1);
+        assert_eq!(substeps_after_2_s(-50.0, 0.0, false, true), full);
+        // Parked on the brakes: one step, unless the rest shortcut is off.
+        assert_eq!(substeps_after_2_s(-2.3, 1.0, true, true), 1);
+        assert_eq!(substeps_after_2_s(-2.3, 1.0, true, false), full);
+        // Brakes released: always sub-steps.
+        assert_eq!(substeps_after_2_s(-2.3, 0.0, true, true), full);
     }
 
     #[test]

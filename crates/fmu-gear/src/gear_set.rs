@@ -218,10 +218,12 @@ pub struct GearSet {
     /// Anti-skid model (parameter).
     pub anti_skid: AntiSkid,
     /// Take one step instead of the sub-steps while the gear is free in the air (see
-    /// [`GearSet::step`]); off only to check that the shortcut changes nothing.
+    /// [`GearSet::step`]); off only to check that the shortcut changes nothing (FMU
+    /// parameter `numerics.free_air_shortcut`).
     pub free_air_shortcut: bool,
     /// Take one step instead of the sub-steps while the aircraft is held at rest by its
-    /// brakes (see `GearSet::held_at_rest`); off only to check what the shortcut changes.
+    /// brakes (see `GearSet::held_at_rest`); off only to check what the shortcut changes
+    /// (FMU parameter `numerics.rest_shortcut`).
     pub rest_shortcut: bool,
     legs: [Leg; LEGS],
     out: GearOutputs,

@@ -152,6 +152,10 @@ pub mod vr {
     pub const GEAR_LEFT_WOW: u32 = 3;
     /// Boolean `gear.right.wow`.
     pub const GEAR_RIGHT_WOW: u32 = 4;
+    /// Boolean parameter `numerics.free_air_shortcut`.
+    pub const FREE_AIR_SHORTCUT: u32 = 5;
+    /// Boolean parameter `numerics.rest_shortcut`.
+    pub const REST_SHORTCUT: u32 = 6;
     /// String parameter `aircraft`.
     pub const AIRCRAFT: u32 = 0;
 }
@@ -566,6 +570,20 @@ pub const VARIABLES: &[VarSpec] = &[
         .output()
         .no_feedthrough()
         .describe("Weight on wheels, right gear, debounced"),
+    VarSpec::boolean("numerics.free_air_shortcut", vr::FREE_AIR_SHORTCUT)
+        .parameter()
+        .start_bool(true)
+        .describe(
+            "One step instead of the sub-steps while no tyre can reach the runway within the step \
+             and every strut rests on its extension stop (false: always sub-step, to check it)",
+        ),
+    VarSpec::boolean("numerics.rest_shortcut", vr::REST_SHORTCUT)
+        .parameter()
+        .start_bool(true)
+        .describe(
+            "One step instead of the sub-steps while both brakes hold the aircraft at rest on \
+             settled struts (false: always sub-step, to check it)",
+        ),
     VarSpec::string("aircraft", vr::AIRCRAFT)
         .parameter()
         .start_str("a320")
