@@ -1,4 +1,5 @@
 """Shared fixtures: the packaged FMUs under target/fmu and a logging FMU2Slave factory."""
+import math
 import os
 import pathlib
 import shutil
@@ -13,7 +14,12 @@ from fmpy.logging import addLoggerProxy
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "fmu"
 
-ALL_FMUS = sorted(p.stem for p in FMU_DIR.glob("*.fmu"))
+# Every FMU `cargo xtask package` builds (the four product FMUs and the export kit's
+# examples). A fixed list, not a glob of FMU_DIR: a missing FMU fails its tests instead of
+# leaving them out (`test_fmus_were_packaged`).
+EXPECTED_FMUS = sorted(["Actuators", "Airframe", "FlightControl", "LandingGear",
+                        "BouncingBall", "Gain", "OscillatorMass", "OscillatorSpring"])
+ALL_FMUS = EXPECTED_FMUS
 
 # Callback structures handed to fmpy's logger proxy (see `Logged.__init__`).
 _KEEP_ALIVE = []
@@ -106,3 +112,22 @@ def logged():
             x.close()
         except Exception:
             pass
+
+
+def input_drive(x, gain=1.0):
+    """The Real inputs of `x` and a function of time giving their values: each input's start
+    plus a small sine of its own phase (amplitude `gain` times 1 % of max(1, |start|)),
+    held inside [min, max]. Driven this way every FMU's outputs move, so the comparisons of
+    two runs below compare something (at their start values the Actuators, Gain and
+    OscillatorSpring outputs stay constant)."""
+    ins = [v for v in x.md.modelVariables if v.causality == "input" and v.type == "Real"]
+    vrs = [v.valueReference for v in ins]
+    base = [float(v.start or 0.0) for v in ins]
+    amp = [gain * 0.01 * max(1.0, abs(b)) for b in base]
+    lo = [float(v.min) if v.min is not None else -math.inf for v in ins]
+    hi = [float(v.max) if v.max is not None else math.inf for v in ins]
+
+    def values(t):
+        return [min(max(b + a * math.sin(2.0 * t + 0.7 * i), l), u)
+                for i, (b, a, l, u) in enumerate(zip(base, amp, lo, hi))]
+    return vrs, values

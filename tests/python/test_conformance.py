@@ -16,7 +16,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import ALL_FMUS, FMU_DIR, Logged
+from conftest import ALL_FMUS, EXPECTED_FMUS, FMU_DIR, Logged, input_drive
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 
@@ -31,7 +31,9 @@ pytestmark = pytest.mark.parametrize("name", ALL_FMUS)
 
 
 def test_fmus_were_packaged(name):
-    assert len(ALL_FMUS) >= 3
+    assert (FMU_DIR / f"{name}.fmu").is_file(), f"{name}.fmu was not packaged into {FMU_DIR}"
+    # and nothing else was packaged that these tests would leave out
+    assert sorted(p.stem for p in FMU_DIR.glob("*.fmu")) == EXPECTED_FMUS
 
 
 def raw(x, fn, argtypes, restype=c_int):
@@ -249,11 +251,18 @@ def test_stop_time_and_drift(name, logged):
     assert ds(c, 0.05 + 1e-16, 0.05000000000000003, 1) == OK  # float drift accepted
     assert ds(c, 0.1, 0.05, 1) == ERROR  # past the stop time
     y = logged(name).instantiate().init(stop=None)
+    dy = raw(y, "fmi2DoStep", [c_void_p, c_double, c_double, c_int])
     t, h = 0.0, 0.1
     for _ in range(10):
-        assert raw(y, "fmi2DoStep", [c_void_p, c_double, c_double, c_int])(y.fmu.component, t, h, 1) == OK
+        assert dy(y.fmu.component, t, h, 1) == OK
         t += h
-    assert ds(c, 0.3, -0.1, 1) == ERROR  # negative step (instance is in error state: still ERROR)
+    # A negative step on a healthy instance at its own time is refused, with a message.
+    z = logged(name).instantiate().init(stop=None)
+    dz = raw(z, "fmi2DoStep", [c_void_p, c_double, c_double, c_int])
+    assert dz(z.fmu.component, 0.0, 0.05, 1) == OK
+    n = len(z.messages)
+    assert dz(z.fmu.component, 0.05, -0.1, 1) == ERROR
+    assert any("step" in m for _, _, m in z.messages[n:]), z.messages[n:]
 
 
 def test_wrong_communication_point_and_zero_step(name, logged):
@@ -266,21 +275,38 @@ def test_wrong_communication_point_and_zero_step(name, logged):
     assert any("communication point" in m for _, _, m in x.messages)
 
 
-def run_outputs(x, n, h):
+def run_outputs(x, n, h, t0=0.0, gain=1.0):
+    """`n` steps of `h` from `t0` with the inputs of `input_drive`; the Real outputs after each."""
+    for _ in stepper(x, n, h, t0, gain):
+        pass
+    return x.rows
+
+
+def stepper(x, n, h, t0=0.0, gain=1.0):
+    """Generator form of `run_outputs`: yields after each step, so two instances can be
+    stepped in turn; the rows collect in `x.rows`."""
     vrs = [v.valueReference for v in x.md.modelVariables if v.type == "Real" and v.causality == "output"]
-    t = 0.0
-    rows = []
+    in_vrs, values = input_drive(x, gain)
+    x.rows = []
+    t = t0
     for _ in range(n):
+        if in_vrs:
+            x.fmu.setReal(in_vrs, values(t))
         x.fmu.doStep(t, h)
         t += h
-        rows.append(tuple(x.fmu.getReal(vrs)))
-    return rows
+        x.rows.append(tuple(x.fmu.getReal(vrs)))
+        yield
+
+
+def assert_outputs_move(rows, name):
+    assert len(set(rows)) > 1, f"{name}: the outputs did not change over {len(rows)} steps"
 
 
 def test_reset_reproduces_bit_for_bit(name, logged):
     x = logged(name).instantiate().init()
     h = step_size(x)
     a = run_outputs(x, 50, h)
+    assert_outputs_move(a, name)
     x.fmu.reset()
     x.init()
     b = run_outputs(x, 50, h)
@@ -296,15 +322,10 @@ def test_fmu_state_round_trip(name, logged):
     vrs = [v.valueReference for v in x.md.modelVariables if v.type == "Real" and v.causality == "output"]
 
     def cont():
-        t = t0
-        rows = []
-        for _ in range(20):
-            x.fmu.doStep(t, h)
-            t += h
-            rows.append(tuple(x.fmu.getReal(vrs)))
-        return rows
+        return run_outputs(x, 20, h, t0)
 
     a = cont()
+    assert_outputs_move(a, name)
     x.fmu.setFMUstate(s)
     b = cont()
     assert a == b
@@ -365,8 +386,13 @@ def test_two_instances_independent(name, logged):
         b.set(p.name, newv)
     b.fmu.exitInitializationMode()
     h = step_size(a)
-    ra = run_outputs(a, 20, h)
-    rb = run_outputs(b, 20, h)
+    # a and b step in turn, b with other inputs (gain 3: with its first parameter halved,
+    # gain 2 would give the Gain FMU a's outputs again) and its first Real parameter changed.
+    for _ in zip(stepper(a, 20, h), stepper(b, 20, h, gain=3.0)):
+        pass
+    ra, rb = a.rows, b.rows
+    assert_outputs_move(ra, name)
+    assert rb != ra, f"{name}: b, with other inputs, gave a's outputs"
     a2 = logged(name, instance_name="a2", unzip=a.unzip).instantiate().init()
     assert run_outputs(a2, 20, h) == ra  # b did not disturb a's results
 
@@ -375,6 +401,7 @@ def test_eight_threads(name, logged):
     ref = logged(name).instantiate().init()
     h = step_size(ref)
     expected = run_outputs(ref, 200, h)
+    assert_outputs_move(expected, name)
     results = [None] * 8
     errors = []
     # fmpy's FMU2Slave constructor changes the process's working directory while it
