@@ -489,39 +489,8 @@ fn ssp_export_has_the_layout_importers_need() {
         std::fs::read(&again).unwrap()
     );
 
-    // When fmpy is importable, run the SSP with it and compare with our Jacobi run.
-    let py = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
-    let probe = std::process::Command::new(&py)
-        .args(["-c", "import fmpy.ssp.simulation"])
-        .status();
-    if !probe.map(|s| s.success()).unwrap_or(false) {
-        eprintln!("fmpy not importable with {py}; skipping the fmpy run of the SSP");
-        return;
-    }
-    let script = format!(
-        "from fmpy.ssp.simulation import simulate_ssp\n\
-         r = simulate_ssp({:?}, stop_time=1.0, step_size=0.01)\n\
-         print(repr(float(r['time'][-1])), repr(float(r['mass.x'][-1])))\n",
-        path.display().to_string()
-    );
-    let out = std::process::Command::new(&py)
-        .args(["-c", &script])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "fmpy failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
-    let vals: Vec<f64> = text
-        .split_whitespace()
-        .map(|v| v.parse().unwrap())
-        .collect();
-    assert!(vals[0] >= 0.99, "fmpy reached t = {}", vals[0]);
-    // fmpy ignores inline ParameterBindings and starts inputs at 0, so only a loose check:
-    // with the FMUs' default parameters x stays at its start value 0 (nothing excites it).
-    assert!(vals[1].is_finite());
+    // fmpy.ssp and libcosimpy run exported SSPs in `tests/python/test_importers.py` (in the
+    // pinned venv of `cargo xtask test`), where they are compared with our master to 1e-9.
 }
 
 #[test]
