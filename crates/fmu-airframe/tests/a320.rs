@@ -85,7 +85,10 @@ fn takeoff_static_thrust_two_times_118_kn() {
     for t in af.controls.throttle.iter_mut() {
         *t = 1.0;
     }
-    // Spool up with the body held (the gear is another FMU): only the engines advance.
+    // Spool up with the body held (the gear is another FMU): only the engines advance. This
+    // checks the spool reaching take-off N1 and the lapse being 1 at sea-level static; the
+    // 117.9 kN per engine it should then give is the data's `max_thrust`, from the CeRAS
+    // and OpenAP CFM56-5B4 rating (aircraft-data.md), not from this model.
     let amb = EngineAmbient {
         pressure: atmosphere::P0,
         temperature: atmosphere::T0,
@@ -141,7 +144,9 @@ fn stall_speeds_match_clmax_clean_and_landing() {
         "CLmax clean {c0:.3} landing {cl:.3}; VS1g clean {vs_clean:.0} kt, landing {:.0} kt, Vapp {vapp:.0} kt",
         vs / KT
     );
-    assert!((vapp - 134.0).abs() < 6.0, "Vapp {vapp} kt");
+    // aircraft-data.md: Vapp about 132–137 kt at 64–66 t (CeRAS 132 kt, OpenAP WRAP 135 kt at
+    // touchdown); 1 kt margin for the rounding of those figures. (136 kt today.)
+    assert!((131.0..=138.0).contains(&vapp), "Vapp {vapp} kt");
     // A trim just above the landing stall speed works; below it fails with a clear error.
     let mut af2 = a320();
     af2.controls.flap = 30f64.to_radians();
@@ -168,12 +173,17 @@ fn climb_rate_at_mtow_fl100() {
     let tas = atmosphere::tas_from_cas(250.0 * KT, &atm);
     // Find the flight-path angle at which the trim needs full throttle (secant method).
     let mtow = 77_000.0; // CeRAS CSR-01
-    let thr = |af: &mut Airframe, g: f64| {
-        af.trim_flight(&target(h, tas, g, mtow))
-            .map(|r| r.throttle - 1.0)
+    // Throttle above 1 (full take-off thrust) the trim asks for at γ; beyond take-off thrust
+    // the trim fails with the throttle it would have needed, which the search uses too. Any
+    // other failure is a failed test.
+    let thr = |af: &mut Airframe, g: f64| match af.trim_flight(&target(h, tas, g, mtow)) {
+        Ok(r) => r.throttle - 1.0,
+        Err(fmu_airframe::trim::TrimError::ThrottleLimit { throttle }) => throttle - 1.0,
+        Err(e) => panic!("trim at gamma {g} rad: {e}"),
     };
     let (mut g0, mut g1) = (0.0, 0.1);
-    let (mut f0, mut f1) = (thr(&mut af, g0).unwrap(), thr(&mut af, g1).unwrap_or(0.5));
+    let (mut f0, mut f1) = (thr(&mut af, g0), thr(&mut af, g1));
+    assert!(f0 < 0.0, "level flight needs take-off thrust ({f0})");
     for _ in 0..30 {
         if f1.abs() < 1e-6 {
             break;
@@ -181,8 +191,12 @@ fn climb_rate_at_mtow_fl100() {
         let g2 = g1 - f1 * (g1 - g0) / (f1 - f0);
         (g0, f0) = (g1, f1);
         g1 = g2;
-        f1 = thr(&mut af, g1).unwrap_or(0.5);
+        f1 = thr(&mut af, g1);
     }
+    assert!(f1.abs() < 1e-6, "the search did not converge: throttle - 1 = {f1} at {g1} rad");
+    // and the converged trim itself succeeds (full thrust is inside the limits)
+    af.trim_flight(&target(h, tas, g1, mtow))
+        .expect("trim at full thrust");
     let roc_fpm = tas * g1.sin() / FT * 60.0;
     println!(
         "FL100 250 KCAS at 77 t, take-off thrust: gamma {:.2} deg, ROC {roc_fpm:.0} ft/min",
