@@ -87,8 +87,9 @@ fn takeoff_static_thrust_two_times_118_kn() {
     }
     // Spool up with the body held (the gear is another FMU): only the engines advance. This
     // checks the spool reaching take-off N1 and the lapse being 1 at sea-level static; the
-    // 117.9 kN per engine it should then give is the data's `max_thrust`, from the CeRAS
-    // and OpenAP CFM56-5B4 rating (aircraft-data.md), not from this model.
+    // 117.9 kN per engine it should then give is the data's `max_thrust`, the CFM56-5B4
+    // rating of the ICAO EDB via OpenAP (CeRAS: 117.88 kN; aircraft-data.md), not from this
+    // model.
     let amb = EngineAmbient {
         pressure: atmosphere::P0,
         temperature: atmosphere::T0,
