@@ -52,8 +52,10 @@ fn every_non_finite_number_in_the_aircraft_files_is_refused_at_its_line() {
         "aircraft non-finite sweep: {cases} cases, {} findings",
         findings.len()
     );
+    // 6,135 cases on 2026-12-17, when the rows of multi-line tables joined the sweep (only
+    // 69 of the about 1,070 numbers of the A320's aero.toml were swept before).
     assert!(
-        cases > 500,
+        cases > 6_000,
         "only {cases} cases: the sweep lost its numbers"
     );
     assert!(findings.is_empty(), "{}", findings.join("\n"));

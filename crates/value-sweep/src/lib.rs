@@ -4,16 +4,26 @@
 #![forbid(unsafe_code)]
 
 /// Byte ranges and 1-based lines of every number written as a value in `text`
-/// (`key = 1.5` and the elements of one-line arrays `key = [1.0, 2.0]`).
+/// (`key = 1.5`, the elements of arrays `key = [1.0, 2.0]`, also of arrays over several
+/// lines, and of nested arrays).
 pub fn numeric_fields(text: &str) -> Vec<(usize, std::ops::Range<usize>)> {
     let mut out = Vec::new();
     let mut offset = 0;
+    // Open brackets of the array value the previous lines left unclosed.
+    let mut depth = 0usize;
     for (i, line) in text.split_inclusive('\n').enumerate() {
         let body = line.split('#').next().unwrap_or("");
-        if let Some(eq) = body.find('=') {
+        // Inside a multi-line array the whole line is value; else what follows `key =`.
+        // (A table header `[name]` has no `=` and is outside any array.)
+        let from = if depth > 0 {
+            Some(0)
+        } else {
+            body.find('=').map(|eq| eq + 1)
+        };
+        if let Some(from) = from {
             let mut start = None;
             let mut quote = None;
-            for (j, ch) in body.char_indices().skip(eq + 1) {
+            for (j, ch) in body.char_indices().skip_while(|&(j, _)| j < from) {
                 // Skip the contents of strings.
                 if let Some(q) = quote {
                     if ch == q {
@@ -25,6 +35,11 @@ pub fn numeric_fields(text: &str) -> Vec<(usize, std::ops::Range<usize>)> {
                     quote = Some(ch);
                     start = None;
                     continue;
+                }
+                match ch {
+                    '[' => depth += 1,
+                    ']' => depth = depth.saturating_sub(1),
+                    _ => {}
                 }
                 let part_of_number =
                     ch.is_ascii_alphanumeric() || matches!(ch, '.' | '-' | '+' | '_');
@@ -63,5 +78,50 @@ fn push_number(
             .is_some_and(|c| c.is_ascii_digit() || c == '-' || c == '+' || c == '.')
     {
         out.push((line, offset + s..offset + e));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::numeric_fields;
+
+    /// The numbers `numeric_fields` finds, as (line, text).
+    fn found(text: &str) -> Vec<(usize, &str)> {
+        numeric_fields(text)
+            .into_iter()
+            .map(|(line, r)| (line, &text[r]))
+            .collect()
+    }
+
+    #[test]
+    fn finds_values_one_line_and_multi_line_arrays() {
+        let text = "\
+[[CL]]
+name = \"flap 2\"   # 3 in a comment
+value = -1.5e-3
+on = true
+breakpoints = [
+    [0, 0.5],   # 7
+    [1_000, 2],
+]
+values = [[1.0, 2.0], [3.0, 4.0]]
+[next]
+k = 5
+";
+        assert_eq!(
+            found(text),
+            [
+                (3, "-1.5e-3"),
+                (6, "0"),
+                (6, "0.5"),
+                (7, "1_000"),
+                (7, "2"),
+                (9, "1.0"),
+                (9, "2.0"),
+                (9, "3.0"),
+                (9, "4.0"),
+                (11, "5"),
+            ]
+        );
     }
 }
