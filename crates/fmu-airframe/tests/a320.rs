@@ -194,7 +194,10 @@ fn climb_rate_at_mtow_fl100() {
         g1 = g2;
         f1 = thr(&mut af, g1);
     }
-    assert!(f1.abs() < 1e-6, "the search did not converge: throttle - 1 = {f1} at {g1} rad");
+    assert!(
+        f1.abs() < 1e-6,
+        "the search did not converge: throttle - 1 = {f1} at {g1} rad"
+    );
     // and the converged trim itself succeeds (full thrust is inside the limits)
     af.trim_flight(&target(h, tas, g1, mtow))
         .expect("trim at full thrust");

@@ -478,7 +478,10 @@ fn max_braking_ordered_by_runway_condition() {
         );
         prev = s.mean_decel;
     }
-    // anti-skid variants on wet: efficiency ordering, slip controller between on-off and fully modulating
+    // anti-skid variants on wet: efficiency ordering on-off < quasi < fully modulating; the slip
+    // controller holds the slip at the friction peak, so it beats the quasi-modulating one
+    // (2.73 against 2.61 m/s² of the fully modulating today); no anti-skid locks the wheels,
+    // which slide at the below-peak friction: worse than fully modulating.
     let wet = RunwayCondition::new(Surface::Wet, 0.0);
     let mut line = String::from("wet, anti-skid:");
     let mut decels = Vec::new();
@@ -496,7 +499,8 @@ fn max_braking_ordered_by_runway_condition() {
     }
     println!("{line}");
     assert!(decels[0] < decels[1] && decels[1] < decels[2]);
-    assert!(decels[3] > decels[0]);
+    assert!(decels[3] > decels[1]);
+    assert!(decels[4] < decels[2]);
     // RCAM code 3 (medium) sits between wet and snow-like poor codes
     let r3 = max_braking(
         0.01,
@@ -522,6 +526,12 @@ fn max_braking_ordered_by_runway_condition() {
     println!(
         "flooded 12.7 mm: {:.2} m/s² ({:.0} m)",
         fl.mean_decel, fl.distance
+    );
+    // ... and net of both it stops worse than on the wet runway, but it does stop.
+    assert!(
+        fl.mean_decel < decels[2] && fl.mean_decel > 0.3,
+        "flooded {}",
+        fl.mean_decel
     );
 }
 
@@ -882,6 +892,8 @@ fn linear_strut_variant_settles() {
         "[left.strut]\nmodel = \"linear\"\nspring = 2.19e6\ndamping_compression = 1.75e5\ndamping_rebound = 1.75e5",
         1,
     );
+    // Both edits matched: the nose and the left main strut are linear now.
+    assert_eq!(text.matches("model = \"linear\"").count(), 2);
     let data = GearData::from_toml_str(&text, "linear.toml").unwrap();
     let mut rig = Rig::new(0.02);
     rig.gear = GearSet::new(data);
@@ -889,7 +901,7 @@ fn linear_strut_variant_settles() {
     let f = rig.gear_force_runway();
     let err = (-f[2] - MASS * G) / (MASS * G);
     println!(
-        "linear strut (left only), H=20 ms: Fz error {:.4} %, left stroke {:.3} m",
+        "linear struts (nose and left main), H=20 ms: Fz error {:.4} %, left stroke {:.3} m",
         err * 100.0,
         rig.gear.outputs().legs[LEFT].strut_deflection
     );
