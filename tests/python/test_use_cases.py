@@ -185,7 +185,8 @@ def test_city_pair_flies_every_phase_of_table_1(city_pair):
     assert 0.0 < m["stop_distance_from_threshold_m"] < 4000.0
     assert abs(m["final_lateral_offset_m"]) < 5.0
     assert m["final_ground_speed_mps"] < 0.1
-    # Cruise at FL390 / M 0.78 tracked closely (the aircraft is near its ceiling there).
+    # Cruise at FL390 / M 0.78 tracked closely (the aircraft is near its ceiling there); that
+    # the commands are FL390 and M 0.78 is checked in the CSV test below.
     assert m["max_cruise_altitude_error_ft"] < 300.0
     assert m["max_cruise_speed_error_kt"] < 5.0
     # Trip fuel of the 1 037 km mission: OpenAP gives 2 590 kg/h at FL390, M 0.78, 65 t
@@ -244,3 +245,16 @@ def test_city_pair_csv_stays_finite_and_on_the_plan(city_pair):
     # The mass only decreases (fuel burn), by the fuel burned.
     m = [float(r["airframe.mass.total"]) for r in rows]
     assert all(b <= a + 1e-9 for a, b in zip(m, m[1:]))
+    burned = city_pair[1]["metrics"]["fuel_burned_kg"]
+    assert abs((m[0] - m[-1]) - burned) < 1e-6 * burned, (m[0] - m[-1], burned)
+    fuel = [float(r["airframe.fuel.mass"]) for r in rows]
+    assert abs((fuel[0] - fuel[-1]) - burned) < 1e-6 * burned, (fuel[0] - fuel[-1], burned)
+    # The cruise the FCS commands is Table 1's: 39 000 ft above the threshold (elevation
+    # 364 ft, missions/city-pair.toml) at M 0.78, i.e. 11 998.1 m and 0.78 * 295.07 m/s
+    # (US76 speed of sound at 216.65 K, physics.md) = 230.15 m/s true airspeed.
+    cruise = [r for r in rows if r["fcs.fms.state"] == "6"]  # FlightState CR
+    assert cruise
+    h_cmd = max(float(r["fcs.fms.h_cmd"]) for r in cruise)
+    v_cmd = max(float(r["fcs.fms.v_cmd"]) for r in cruise)
+    assert abs(h_cmd - (39000.0 + 364.0) * FT) < 1.0, h_cmd
+    assert abs(v_cmd - 0.78 * 295.07) < 0.05, v_cmd
