@@ -143,6 +143,7 @@ fn filter_surfaces_match_their_parameters() {
     // moves at the rate limit (slope within 0.1 %); second order — small step
     // = closed form within 1e-6 rad (input held per sub-step, exact transition).
     let c = cfg();
+    let (mut firsts, mut seconds) = (0, 0);
     for s in Surface::ALL {
         let SurfaceConfig::Filter(p) = c.surfaces[s.index()] else {
             continue;
@@ -182,10 +183,15 @@ fn filter_surfaces_match_their_parameters() {
                                 * ((wd * t).cos() + z / (1.0 - z * z).sqrt() * (wd * t).sin()))
                 }
             };
-            assert!(
-                (y - expect).abs() < 1e-6 * span.max(1.0),
-                "{s:?} t={t}: {y} vs {expect}"
-            );
+            let tol = match p.order {
+                FilterOrder::First { .. } => 1e-9,
+                FilterOrder::Second { .. } => 1e-6,
+            };
+            assert!((y - expect).abs() < tol, "{s:?} t={t}: {y} vs {expect}");
+        }
+        match p.order {
+            FilterOrder::First { .. } => firsts += 1,
+            FilterOrder::Second { .. } => seconds += 1,
         }
         // Large step from min to max: slope between 20 % and 60 % of the travel.
         let mut sys = ActuatorSystem::new(&c);
@@ -215,6 +221,12 @@ fn filter_surfaces_match_their_parameters() {
                 < 0.01 * p.rate_limit + 0.4 * span / (t60 - t20).powi(2) * dt
         );
     }
+    // The A320 data has filter surfaces of both orders (elevator, stabiliser, rudder, spoiler
+    // and flap first order; the left aileron second order).
+    assert!(
+        firsts >= 1 && seconds >= 1,
+        "{firsts} first- and {seconds} second-order filter surfaces"
+    );
 }
 
 #[test]
