@@ -109,6 +109,16 @@ fn doublet_at_20_ms_matches_1_ms_reference() {
     // first order in the step (×4.7 from 5 ms): it comes from what is held over a
     // step (the α̇ estimate, N1), not from RK4's fourth-order truncation.
     assert_doublet_within(e20, size, 3e-3, 0.01, 1e-3);
+    // First order: against the 1 ms reference the errors at 20 and 5 ms scale as
+    // (20 − 1)/(5 − 1) = 4.75 (measured 4.7–4.8 in every channel); an error of RK4's
+    // fourth order would scale by (20⁴ − 1)/(5⁴ − 1) ≈ 256.
+    for (i, (a, b)) in e20.iter().zip(&e5).enumerate() {
+        let ratio = a / b;
+        assert!(
+            (3.5..6.0).contains(&ratio),
+            "channel {i}: error ratio {ratio}"
+        );
+    }
 }
 
 /// α, q and θ errors `e` within `frac` of the response `size`, height within `h` m, TAS within
