@@ -434,12 +434,18 @@ mod tests {
     #[test]
     fn dryden_variance_does_not_depend_on_step() {
         let p = DrydenParams::isotropic(1.0, 30.0);
-        let (var, _) = run(3, 600_000, 0.01, 60.0, &p); // U = 0.02 (series branch)
-        // ≈ 6000 correlation times: standard error ≈ 2 %, allow 8 %.
-        assert!(
-            (var.x - 1.0).abs() < 0.08 && (var.y - 1.0).abs() < 0.08 && (var.z - 1.0).abs() < 0.08,
-            "{var:?}"
-        );
+        // The same 3,000 s (about 6,000 correlation times of L/V = 0.5 s: standard error
+        // ≈ 2 %, allow 8 %) at a 10 ms step (U = V·dt/L = 0.02, series branch) and at a 250 ms
+        // step (U = 0.5, closed form): σ² = 1 at both.
+        for (seed, n, dt) in [(3, 300_000, 0.01), (4, 12_000, 0.25)] {
+            let (var, _) = run(seed, n, dt, 60.0, &p);
+            assert!(
+                (var.x - 1.0).abs() < 0.08
+                    && (var.y - 1.0).abs() < 0.08
+                    && (var.z - 1.0).abs() < 0.08,
+                "dt {dt}: {var:?}"
+            );
+        }
     }
 
     #[test]
