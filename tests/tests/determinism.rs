@@ -59,12 +59,14 @@ fn assert_bit_identical(a: &TimeSeries, b: &TimeSeries, what: &str) {
 }
 
 /// Resident set size of this process (kB), from /proc/self/status.
+/// Resident memory of this process (kB). Panics where it cannot be read: a 0 would make the
+/// "memory stays flat" check pass whatever happens.
 fn rss_kb() -> u64 {
-    let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let s = std::fs::read_to_string("/proc/self/status").expect("/proc/self/status");
     s.lines()
         .find_map(|l| l.strip_prefix("VmRSS:"))
         .and_then(|v| v.split_whitespace().next()?.parse().ok())
-        .unwrap_or(0)
+        .expect("VmRSS in /proc/self/status")
 }
 
 fn work(tag: &str) -> (PathBuf, PathBuf) {

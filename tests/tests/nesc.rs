@@ -173,6 +173,8 @@ fn run_case(num: &str, folder: &str, exclude: &[(&str, &str)]) {
     assert_eq!(s.len(), 301, "rows");
 
     println!("NESC case {num} ({folder}) through Airframe.fmu:");
+    // Columns with data of at least two NASA tools, compared below.
+    let mut compared = 0;
     for (col, group, floor, ours_col, factor) in COLUMNS {
         let is_angle = *group == "att";
         let ours = s
@@ -217,6 +219,7 @@ fn run_case(num: &str, folder: &str, exclude: &[(&str, &str)]) {
         if !used_any {
             continue;
         }
+        compared += 1;
         let tol = spread_max + floor;
         println!(
             "  {col:34} max |ours-mean| {err_max:10.3e} at t={err_t:4.1}  spread {spread_max:9.2e}  tol {tol:9.2e}"
@@ -226,6 +229,8 @@ fn run_case(num: &str, folder: &str, exclude: &[(&str, &str)]) {
             "case {num} {col}: error {err_max:e} > tolerance {tol:e} at t = {err_t}"
         );
     }
+    // Every column has NASA data (a column left without any would pass unchecked).
+    assert_eq!(compared, COLUMNS.len(), "case {num}: columns compared");
 }
 
 #[test]

@@ -154,6 +154,8 @@ fn run_case(c: &Case) {
     }
 
     println!("NESC case {:02} ({}):", c.num, c.folder);
+    // Columns with data of at least two NASA tools, compared below.
+    let mut compared = 0;
     for (k, (col, group, floor)) in COLUMNS.iter().enumerate() {
         let is_angle = *group == "att";
         let mut spread_max: f64 = 0.0;
@@ -200,6 +202,7 @@ fn run_case(c: &Case) {
         if !used_any {
             continue;
         }
+        compared += 1;
         let tol = spread_max + floor;
         println!(
             "  {col:34} max |ours-mean| {err_max:10.3e} at t={:4.1}  spread {spread_max:9.2e}  tol {tol:9.2e}",
@@ -212,6 +215,13 @@ fn run_case(c: &Case) {
             err_t as f64 / 10.0
         );
     }
+    // Every column has NASA data (a column left without any would pass unchecked).
+    assert_eq!(
+        compared,
+        COLUMNS.len(),
+        "case {:02}: columns compared",
+        c.num
+    );
 }
 
 #[test]
