@@ -22,7 +22,7 @@
 #![forbid(unsafe_code)]
 
 use crate::brake::{AntiSkid, Brake};
-use crate::data::{GearData, LegData};
+use crate::data::GearData;
 use crate::friction::Mode;
 use crate::math::{Dcm, V3, add, cross, dot, euler_rates, scale, sub};
 use crate::runway_condition::RunwayCondition;
@@ -357,8 +357,7 @@ impl GearSet {
             let c = Dcm::from_euler(euler[0], euler[1], euler[2]);
             pos = add(pos, scale(c.to_runway(kin.vel), h));
             for i in 0..LEGS {
-                let d = self.data.legs[i];
-                legs_out[i] = self.step_leg(i, &d, inputs, commands[i], &c, pos, h, &curve);
+                legs_out[i] = self.step_leg(i, inputs, commands[i], &c, pos, h, &curve);
             }
         }
         if inputs.gear_down {
@@ -441,10 +440,11 @@ impl GearSet {
     }
 
     #[allow(clippy::too_many_arguments)]
+    /// One sub-step `h` of leg `i` (its data borrowed in place, not copied: a `LegData` is
+    /// large and this runs per leg and sub-step).
     fn step_leg(
         &mut self,
         i: usize,
-        d: &LegData,
         inputs: &GearInputs,
         brake_cmd: f64,
         c: &Dcm,
@@ -453,6 +453,7 @@ impl GearSet {
         curve: &LongitudinalCurve,
     ) -> LegOutputs {
         let kin = &inputs.kin;
+        let d = &self.data.legs[i];
         let cm = self.data.common;
         let runway = self.runway;
         let anti_skid = self.anti_skid;
