@@ -22,6 +22,7 @@ use crate::instance::{
 };
 use crate::model::{CoSimModel, InstantiateContext};
 use crate::types::*;
+use std::any::TypeId;
 use std::ffi::{CStr, CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
@@ -53,8 +54,10 @@ unsafe fn instance<'a, M: CoSimModel>(c: Fmi2Component) -> Option<&'a mut Instan
     let inst = c as *mut Instance<M>;
     // SAFETY: the importer passes back the pointer fmi2Instantiate returned; the
     // magic number (first field, repr(C)) catches freed or foreign pointers.
+    // The kind (second field, same prefix in every kit FMU) catches an instance of another
+    // of our FMUs; it is read only after the magic matched.
     unsafe {
-        if (*inst).magic != INSTANCE_MAGIC {
+        if (*inst).magic != INSTANCE_MAGIC || (*inst).kind != TypeId::of::<M>() {
             return None;
         }
         Some(&mut *inst)
@@ -507,7 +510,7 @@ unsafe fn saved<'a, M: CoSimModel>(s: Fmi2FmuState) -> Option<&'a mut SavedState
     let p = s as *mut SavedState<M>;
     // SAFETY: a pointer we handed out; the magic (first field) catches foreign pointers.
     unsafe {
-        if (*p).magic != STATE_MAGIC {
+        if (*p).magic != STATE_MAGIC || (*p).kind != TypeId::of::<M>() {
             return None;
         }
         Some(&mut *p)

@@ -6,6 +6,7 @@ use crate::model::{CoSimModel, FmuError, InstantiateContext, Log, LogLevel, Step
 use crate::types::*;
 use crate::variables::{Causality, Store, StoreSizes, VarSpec, check_table};
 use snapshot::Snapshot;
+use std::any::TypeId;
 use std::ffi::{CString, c_void};
 
 /// Call-sequence states of FMI 2.0 co-simulation (Reference-FMUs naming).
@@ -104,8 +105,11 @@ const SERIAL_MAGIC: &[u8; 8] = b"BFMUSER1";
 
 /// A saved FMU state (`fmi2FMUstate` points to one of these).
 #[repr(C)]
-pub struct SavedState<M> {
+pub struct SavedState<M: 'static> {
     pub(crate) magic: u64,
+    /// The model type, after the magic: a state of another FMU built with this kit has the
+    /// same magic and this same layout prefix, but another kind (see [`Instance::kind`]).
+    pub(crate) kind: TypeId,
     model: M,
     values: Values,
     core: Core,
@@ -126,6 +130,11 @@ struct Core {
 #[repr(C)]
 pub struct Instance<M: CoSimModel> {
     pub(crate) magic: u64,
+    /// `TypeId` of the model, the second field: every FMU built with this kit starts its
+    /// instances with the same magic, so the magic alone would take an instance of another
+    /// of our FMUs loaded in the same process (a mixed-up pointer in the importer) for one of
+    /// this FMU's. Both fields are read through the common `repr(C)` prefix only.
+    pub(crate) kind: TypeId,
     name: CString,
     logger: Fmi2CallbackLogger,
     env: Fmi2ComponentEnvironment,
@@ -136,6 +145,10 @@ pub struct Instance<M: CoSimModel> {
     pristine: M,
     values: Values,
     start_values: Values,
+    /// The values at the start of the current `fmi2DoStep`, put back when the step fails, so
+    /// that the master reads the outputs of the last successful time (the time
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)` reports), not those of a diverged step.
+    before_step: Values,
     /// Table row of each value reference, per store.
     rows: [Vec<u16>; 4],
     /// What `fmi2SetReal` may accept for each Real value reference, read from the table
@@ -224,6 +237,7 @@ impl<M: CoSimModel> Instance<M> {
         let name = CString::new(ctx.instance_name.replace('\0', " ")).unwrap_or_default();
         Ok(Instance {
             magic: INSTANCE_MAGIC,
+            kind: TypeId::of::<M>(),
             name,
             logger,
             env,
@@ -240,6 +254,7 @@ impl<M: CoSimModel> Instance<M> {
             pristine: model.clone(),
             model,
             start_values: values.clone(),
+            before_step: values.clone(),
             values,
             rows,
             real_rules,
@@ -755,6 +770,17 @@ impl<M: CoSimModel> Instance<M> {
                 &format!("communication point {t:.17e} differs from the instance time {time:.17e}"),
             );
         }
+        let max_h = self.model.max_step_size();
+        if h > max_h {
+            return self.error(
+                "fmi2DoStep",
+                &format!(
+                    "communication step size {h:e} s is longer than this FMU takes in one call, \
+                     {max_h:e} s ({} internal steps); split it into shorter steps",
+                    crate::model::MAX_SUBSTEPS_PER_STEP
+                ),
+            );
+        }
         if let Some(stop) = self.core.stop_time
             && t + h > stop + 1e-8 * stop.abs().max(1.0)
         {
@@ -764,12 +790,20 @@ impl<M: CoSimModel> Instance<M> {
             );
         }
         self.refresh();
+        self.before_step.copy_numbers_from(&self.values);
         let r = self.model.do_step(&mut self.values, t, h, &mut self.log);
         self.flush_log();
         if r.is_ok()
             && let Some(msg) = self.non_finite_real()
         {
-            return self.error("fmi2DoStep", &msg);
+            self.values.copy_numbers_from(&self.before_step);
+            return self.error(
+                "fmi2DoStep",
+                &format!("{msg}; the outputs stay those of t = {time} s"),
+            );
+        }
+        if r.is_err() {
+            self.values.copy_numbers_from(&self.before_step);
         }
         match r {
             Ok(StepOk::Continue) => {
@@ -855,6 +889,7 @@ impl<M: CoSimModel> Instance<M> {
             }
             None => Some(Box::new(SavedState {
                 magic: STATE_MAGIC,
+                kind: TypeId::of::<M>(),
                 model: self.model.clone(),
                 values: self.values.clone(),
                 core: self.core,
@@ -907,6 +942,12 @@ impl<M: CoSimModel> Instance<M> {
         core.stop_time.load(&mut r).map_err(e)?;
         core.terminated.load(&mut r).map_err(e)?;
         core.dirty.load(&mut r).map_err(e)?;
+        if !core.time.is_finite()
+            || !core.start_time.is_finite()
+            || core.stop_time.is_some_and(|s| !s.is_finite())
+        {
+            return Err("the serialized state's time, start or stop time is not finite".into());
+        }
         let mut values = self.values.clone();
         values.load(&mut r).map_err(e)?;
         let mut model = self.model.clone();
@@ -927,6 +968,7 @@ impl<M: CoSimModel> Instance<M> {
         }
         Ok(Box::new(SavedState {
             magic: STATE_MAGIC,
+            kind: TypeId::of::<M>(),
             model,
             values,
             core,

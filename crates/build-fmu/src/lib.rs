@@ -28,8 +28,8 @@ pub mod variables;
 
 pub use instance::{Instance, LOG_CATEGORIES, check_model, model_guid};
 pub use model::{
-    CoSimModel, DefaultExperiment, FmuError, InstantiateContext, Log, LogLevel, ModelInfo, StepOk,
-    Values,
+    CoSimModel, DefaultExperiment, FmuError, InstantiateContext, Log, LogLevel,
+    MAX_SUBSTEPS_PER_STEP, ModelInfo, StepOk, Values,
 };
 pub use snapshot;
 pub use variables::{

@@ -43,6 +43,14 @@ impl Values {
         v
     }
 
+    /// Copy the Real, Integer and Boolean values of `other` (of the same table) into
+    /// `self`, leaving the strings: the stores a step writes, without touching a `String`.
+    pub fn copy_numbers_from(&mut self, other: &Values) {
+        self.real.copy_from_slice(&other.real);
+        self.int.copy_from_slice(&other.int);
+        self.boolean.copy_from_slice(&other.boolean);
+    }
+
     /// Overwrite these values with `other` without reallocating (same sizes).
     pub fn copy_from(&mut self, other: &Values) {
         self.real.copy_from_slice(&other.real);
@@ -84,6 +92,12 @@ impl Snapshot for Values {
         Ok(())
     }
 }
+
+/// Internal steps one `fmi2DoStep` may take at most (see [`CoSimModel::max_step_size`]). A
+/// million keeps one call to seconds (an airframe RK4 step takes about 10 µs) and allows
+/// steps far longer than any co-simulation uses, while a step size of 1e300 would otherwise
+/// never return.
+pub const MAX_SUBSTEPS_PER_STEP: u32 = 1_000_000;
 
 /// A failure of a model hook, mapped to an FMI status by the ABI layer.
 #[derive(Debug, Clone, PartialEq)]
@@ -251,6 +265,14 @@ pub trait CoSimModel: Clone + Send + Snapshot + 'static {
     fn prepare_restore(&mut self, values: &Values) -> Result<(), String> {
         let _ = values;
         Ok(())
+    }
+
+    /// The largest communication step (s) one `fmi2DoStep` may take, so that a step cannot
+    /// run (nearly) forever: an FMU that sub-steps at `dt` returns
+    /// `MAX_SUBSTEPS_PER_STEP as f64 * dt`. A longer step is refused with `fmi2Error`
+    /// before the model runs, naming this bound. The default has none.
+    fn max_step_size(&self) -> f64 {
+        f64::INFINITY
     }
 
     /// Recompute outputs with direct feed-through after inputs changed. Called

@@ -231,6 +231,11 @@ impl CoSimModel for Actuators {
         Ok(())
     }
 
+    fn max_step_size(&self) -> f64 {
+        // Sub-steps of at most `numerics.max_substep`.
+        f64::from(build_fmu::MAX_SUBSTEPS_PER_STEP) * self.sys.max_substep
+    }
+
     fn do_step(
         &mut self,
         v: &mut Values,

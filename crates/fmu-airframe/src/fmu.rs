@@ -498,12 +498,29 @@ impl Snapshot for AirframeFmu {
         }
         let mut cfg = Config::default();
         cfg.load(input)?;
+        if !(cfg.dt.is_finite() && cfg.dt > 0.0) {
+            return Err(SnapshotError::Invalid(
+                "Airframe: integration step solver.dt not positive",
+            ));
+        }
         let mut sim =
             Box::new(self.build(&cfg).map_err(|_| {
                 SnapshotError::Invalid("aircraft of the saved state not available")
             })?);
         // `build` sized the engine and tank vectors of the vehicle: the length checks apply.
         sim.af.state.load(input)?;
+        if !sim
+            .af
+            .state
+            .mass
+            .fuel
+            .iter()
+            .all(|f| f.is_finite() && *f >= 0.0)
+        {
+            return Err(SnapshotError::Invalid(
+                "Airframe: a fuel mass is negative or not finite",
+            ));
+        }
         self.sim = Some(sim);
         Ok(())
     }
@@ -554,6 +571,13 @@ impl CoSimModel for AirframeFmu {
         sim.af.aircraft.aero.clear_clamped();
         self.sim = Some(sim);
         Ok(())
+    }
+
+    fn max_step_size(&self) -> f64 {
+        // RK4 steps of `solver.dt`.
+        self.sim.as_ref().map_or(f64::INFINITY, |s| {
+            f64::from(build_fmu::MAX_SUBSTEPS_PER_STEP) * s.cfg.dt
+        })
     }
 
     fn do_step(

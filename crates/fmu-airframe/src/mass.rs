@@ -175,14 +175,28 @@ impl MassData {
                 .filter(|(t, _)| t.priority == p)
                 .map(|(_, f)| *f)
                 .sum();
+            // Either the demand is met from this priority's tanks (proportionally), or they
+            // are emptied, exactly, and the next priority follows: each pass ends the loop or
+            // empties a priority, so it ends whatever the amounts (a subnormal fuel mass
+            // would otherwise never go below `take · f / avail` = 0).
             let take = left.min(avail);
+            let empties = take >= avail;
             for (t, f) in self.tanks.iter().zip(s.fuel.iter_mut()) {
                 if t.priority == p {
-                    *f = (*f - take * *f / avail).max(0.0);
+                    *f = if empties {
+                        0.0
+                    } else {
+                        (*f - take * *f / avail).max(0.0)
+                    };
                 }
             }
-            left -= take;
-            burnt += take;
+            if empties {
+                left -= avail;
+                burnt += avail;
+            } else {
+                left = 0.0;
+                burnt += take;
+            }
         }
         burnt
     }
@@ -191,6 +205,23 @@ impl MassData {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn burning_ends_with_subnormal_and_exact_amounts() {
+        let d = data();
+        // A subnormal remainder in every tank (e.g. from a corrupted saved state): the burn
+        // empties them and returns what was there, instead of looping forever.
+        let mut s = d.state_with(150.0, 0.0);
+        for f in s.fuel.iter_mut() {
+            *f = 1e-310;
+        }
+        assert_eq!(d.burn(&mut s, 1.0), 1e-310 + 2e-310);
+        assert!(s.fuel.iter().all(|f| *f == 0.0));
+        // Exactly the centre tank's content: it is emptied exactly, the wing tanks untouched.
+        let mut s = d.state_with(150.0, 0.0);
+        assert_eq!(d.burn(&mut s, 50.0), 50.0);
+        assert_eq!(s.fuel, vec![0.0, 50.0, 50.0]);
+    }
 
     fn data() -> MassData {
         MassData {

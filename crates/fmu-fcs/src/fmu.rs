@@ -52,6 +52,11 @@ impl Snapshot for FlightControl {
     fn load(&mut self, input: &mut Reader<'_>) -> Result<(), SnapshotError> {
         self.t0.load(input)?;
         self.dt.load(input)?;
+        if !(self.t0.is_finite() && self.dt.is_finite() && self.dt > 0.0) {
+            return Err(SnapshotError::Invalid(
+                "FlightControl: start time not finite or FCS period not positive",
+            ));
+        }
         self.next_tick.load(input)?;
         self.finished.load(input)?;
         let mut some = false;
@@ -287,6 +292,11 @@ impl CoSimModel for FlightControl {
         Ok(())
     }
 
+    fn max_step_size(&self) -> f64 {
+        // FCS ticks of `dt`.
+        f64::from(build_fmu::MAX_SUBSTEPS_PER_STEP) * self.dt
+    }
+
     fn do_step(
         &mut self,
         v: &mut Values,
@@ -294,6 +304,19 @@ impl CoSimModel for FlightControl {
         h: f64,
         _log: &mut Log,
     ) -> Result<StepOk, FmuError> {
+        // Ticks still to run up to t + h: at most what `max_step_size` allows for one call
+        // (a restored state whose tick count lags its time would otherwise tick for ages).
+        let ticks = (t + h - self.t0) / self.dt - self.next_tick as f64;
+        if ticks > f64::from(build_fmu::MAX_SUBSTEPS_PER_STEP) {
+            return Err(FmuError::Error(format!(
+                "FlightControl: {ticks:e} FCS ticks to run up to t = {:e} s, more than {} in one \
+                 step (start time {:e} s, next tick {})",
+                t + h,
+                build_fmu::MAX_SUBSTEPS_PER_STEP,
+                self.t0,
+                self.next_tick
+            )));
+        }
         self.run_ticks(v, t + h);
         let Some(f) = &self.fcs else {
             return Err(FmuError::Error("FlightControl is not initialized".into()));

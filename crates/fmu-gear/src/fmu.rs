@@ -192,6 +192,11 @@ impl CoSimModel for LandingGear {
         Ok(())
     }
 
+    fn max_step_size(&self) -> f64 {
+        // Sub-steps of `common.substep` on the ground.
+        f64::from(build_fmu::MAX_SUBSTEPS_PER_STEP) * self.gear.data().common.substep
+    }
+
     fn do_step(
         &mut self,
         v: &mut Values,
