@@ -154,8 +154,11 @@ unsafe fn c_str<'a>(p: Fmi2String) -> Option<&'a str> {
 /// Decode a percent-encoded `file:` URI into a local path. Accepts `file:///abs`,
 /// `file:/abs` and `file://localhost/abs`; other schemes and hosts are refused.
 pub fn resource_path(uri: &str) -> Result<std::path::PathBuf, String> {
+    // The scheme is case-insensitive (RFC 3986 §3.1): `file:`, `FILE:`, `File:`.
     let rest = uri
-        .strip_prefix("file:")
+        .get(..5)
+        .filter(|scheme| scheme.eq_ignore_ascii_case("file:"))
+        .map(|_| &uri[5..])
         .ok_or_else(|| format!("resource location `{uri}` is not a file: URI"))?;
     let path = if let Some(r) = rest.strip_prefix("//") {
         // authority part
@@ -882,7 +885,10 @@ mod tests {
             resource_path("file://localhost/tmp/my%20fmu/resources").unwrap(),
             p
         );
+        assert_eq!(resource_path("FILE:///tmp/my%20fmu/resources").unwrap(), p);
+        assert_eq!(resource_path("File:/tmp/my%20fmu/resources").unwrap(), p);
         assert!(resource_path("http://x/y").is_err());
+        assert!(resource_path("fil").is_err());
         assert!(resource_path("file://server/share").is_err());
         assert!(resource_path("file:///bad%2").is_err());
         assert!(resource_path("file:relative").is_err());
