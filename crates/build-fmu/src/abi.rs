@@ -249,7 +249,13 @@ pub unsafe fn instantiate<M: CoSimModel>(
             return std::ptr::null_mut();
         }
         let Some(name) = name.filter(|n| !n.is_empty()) else {
-            return fail("missing instance name");
+            return fail(if instance_name.is_null() {
+                "missing instance name (NULL)"
+            } else if name.is_none() {
+                "the instance name is not UTF-8"
+            } else {
+                "missing instance name (empty)"
+            });
         };
         if fmu_type != FMI2_COSIMULATION {
             return fail("this FMU supports co-simulation only (fmuType must be fmi2CoSimulation)");
