@@ -98,6 +98,29 @@ const CAT_EVENTS: u32 = 1;
 const CAT_WARNING: u32 = 2;
 const CAT_ALL: u32 = (1 << LOG_CATEGORIES.len()) - 1;
 
+/// Longest message passed to the logger (bytes); a longer one (e.g. one that quotes a
+/// 10 MB String parameter) is cut in the middle by [`shorten`].
+const MAX_MESSAGE: usize = 4096;
+
+/// `msg` cut to about [`MAX_MESSAGE`] bytes: its start and end, and how much was left out.
+fn shorten(msg: &str) -> String {
+    let keep = MAX_MESSAGE / 2;
+    let mut head = keep;
+    while !msg.is_char_boundary(head) {
+        head -= 1;
+    }
+    let mut tail = msg.len() - keep;
+    while !msg.is_char_boundary(tail) {
+        tail += 1;
+    }
+    format!(
+        "{} … ({} bytes left out) … {}",
+        &msg[..head],
+        tail - head,
+        &msg[tail..]
+    )
+}
+
 /// First field of every instance and saved state, to recognise our own pointers.
 pub(crate) const INSTANCE_MAGIC: u64 = 0x4246_4d55_494e_5354; // "BFMUINST"
 pub(crate) const STATE_MAGIC: u64 = 0x4246_4d55_5354_4154; // "BFMUSTAT"
@@ -309,6 +332,13 @@ impl<M: CoSimModel> Instance<M> {
         if !(always || enabled) {
             return;
         }
+        let shortened;
+        let msg = if msg.len() > MAX_MESSAGE {
+            shortened = shorten(msg);
+            shortened.as_str()
+        } else {
+            msg
+        };
         if self.logger.is_none() {
             self.collected.push(format!("[{category}] {msg}"));
             return;
@@ -1008,4 +1038,16 @@ pub(crate) fn call_logger(
 /// A null environment pointer (for logging before an instance exists).
 pub(crate) fn null_env() -> *mut c_void {
     std::ptr::null_mut()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn long_messages_are_cut_in_the_middle() {
+        let long = format!("start {} end", "é".repeat(10_000));
+        let m = super::shorten(&long);
+        assert!(m.len() < super::MAX_MESSAGE + 100, "{}", m.len());
+        assert!(m.starts_with("start ") && m.ends_with(" end"));
+        assert!(m.contains("bytes left out"));
+    }
 }
