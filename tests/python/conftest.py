@@ -1,4 +1,5 @@
 """Shared fixtures: the packaged FMUs under target/fmu and a logging FMU2Slave factory."""
+import ctypes
 import math
 import os
 import pathlib
@@ -131,3 +132,16 @@ def input_drive(x, gain=1.0):
         return [min(max(b + a * math.sin(2.0 * t + 0.7 * i), l), u)
                 for i, (b, a, l, u) in enumerate(zip(base, amp, lo, hi))]
     return vrs, values
+
+
+def raw(x, fn, argtypes, restype=ctypes.c_int):
+    """The C function `fn` of `x`'s library with its argument and result types set."""
+    f = getattr(x.fmu.dll, fn)
+    f.argtypes = argtypes
+    f.restype = restype
+    return f
+
+
+def step_size(x):
+    """The default experiment's step size of `x` (0.01 s if it gives none)."""
+    return float(x.md.defaultExperiment.stepSize or 0.01)

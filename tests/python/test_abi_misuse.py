@@ -6,7 +6,6 @@ shared one magic number, so an instance or FMU state of one FMU passed to anothe
 functions was taken for its own (SIGSEGV/SIGABRT); a step of 1e300 s never returned; a
 serialized state with a zero FCS period or a subnormal tank mass deserialised and then hung the
 next step; and a diverging step overwrote the last good outputs."""
-import ctypes
 import subprocess
 import sys
 import textwrap
@@ -14,37 +13,10 @@ from ctypes import POINTER, byref, c_double, c_int, c_size_t, c_uint, c_void_p
 
 import pytest
 
-from conftest import ALL_FMUS, ROOT, Logged
+from conftest import ALL_FMUS, ROOT, raw, step_size
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 PRODUCT_FMUS = ["Actuators", "Airframe", "FlightControl", "LandingGear"]
-
-
-@pytest.fixture
-def logged():
-    made = []
-
-    def make(*a, **k):
-        x = Logged(*a, **k)
-        made.append(x)
-        return x
-    yield make
-    for x in made:
-        try:
-            x.close()
-        except Exception:
-            pass
-
-
-def raw(x, fn, argtypes, restype=c_int):
-    f = getattr(x.fmu.dll, fn)
-    f.argtypes = argtypes
-    f.restype = restype
-    return f
-
-
-def step_size(x):
-    return float(x.md.defaultExperiment.stepSize or 0.01)
 
 
 @pytest.mark.parametrize("name", ALL_FMUS)

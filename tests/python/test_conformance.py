@@ -16,7 +16,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import ALL_FMUS, EXPECTED_FMUS, FMU_DIR, Logged, input_drive
+from conftest import ALL_FMUS, EXPECTED_FMUS, FMU_DIR, Logged, input_drive, raw, step_size
 
 OK, WARNING, DISCARD, ERROR, FATAL = 0, 1, 2, 3, 4
 
@@ -34,17 +34,6 @@ def test_fmus_were_packaged(name):
     assert (FMU_DIR / f"{name}.fmu").is_file(), f"{name}.fmu was not packaged into {FMU_DIR}"
     # and nothing else was packaged that these tests would leave out
     assert sorted(p.stem for p in FMU_DIR.glob("*.fmu")) == EXPECTED_FMUS
-
-
-def raw(x, fn, argtypes, restype=c_int):
-    f = getattr(x.fmu.dll, fn)
-    f.argtypes = argtypes
-    f.restype = restype
-    return f
-
-
-def step_size(x):
-    return float(x.md.defaultExperiment.stepSize or 0.01)
 
 
 def first_real_output(x):
