@@ -53,9 +53,7 @@ impl Values {
 
     /// Overwrite these values with `other` without reallocating (same sizes).
     pub fn copy_from(&mut self, other: &Values) {
-        self.real.copy_from_slice(&other.real);
-        self.int.copy_from_slice(&other.int);
-        self.boolean.copy_from_slice(&other.boolean);
+        self.copy_numbers_from(other);
         for (a, b) in self.string.iter_mut().zip(&other.string) {
             a.clone_from(b);
         }
