@@ -13,35 +13,27 @@ cases cruise-turn, rto and city-pair-short themselves:
   master's order, agrees with our master bit for bit on every CSV column, Gauss-Seidel and
   Jacobi (all runs use the FMU binaries of the SSP the master run exported, i.e. the ones it
   ran: target/fmu is rebuilt by others at any time).
-- libcosimpy 0.0.6 agrees with our master on city-pair-short (Jacobi with init_iterations = 4,
-  libcosim's initialization) within GRID_TOL; on cruise-turn and rto it and, on all three,
-  fmpy.ssp 0.3.32 do not agree with our master, for reasons found here and written as strict
-  xfails. Each is reproduced bit for bit by an emulation of its own
-  algorithm in pymaster.py (LibcosimAlgorithm; FmpySspAlgorithm, against fmpy.ssp with String
-  support added), which shows that this is all they do differently:
-  * libcosim drops FMI 2.0 Enumeration variables ("Enumeration variable type not supported"),
-    so the SSP parameters airframe.init.mode, fcs.mode, gear.runway.condition and
-    gear.antiskid.type are ignored: cruise-turn flies in mode Mission instead of
-    CourseChange; rto trims in flight instead of resting on the runway and fails (the trim at
-    72.69 t and FL390 needs more than take-off thrust, or an input goes out of range within the
-    first steps; an FMU error in initialization, raised in one of libcosim's worker threads,
-    aborts the process, so libcosimpy runs in a child process). (city-pair uses the defaults.)
+- libcosimpy 0.0.6 agrees with our master on all three (Jacobi with init_iterations = 4,
+  libcosim's initialization) within GRID_TOL; fmpy.ssp 0.3.32 does not, for reasons found
+  here and written as strict xfails. Each importer is reproduced bit for bit by an emulation
+  of its own algorithm in pymaster.py (LibcosimAlgorithm; FmpySspAlgorithm, against fmpy.ssp
+  with String support added), which shows that this is all they do differently:
   * libcosim initialises by Jacobi iterations in Initialization Mode (one per FMU) and then
     exits all instances; our master does the same with `init_iterations = 4` (its default,
     the sequential init_order, trims the airframe before the other FMUs' initial outputs exist,
     which changes the initial trim elevator by 1.1e-5 rad on city-pair).
-  * fmpy.ssp cannot set String parameters (airframe.aircraft, fcs.mission): "Unsupported
-    type: String".
-  * fmpy.ssp wires every unconnected input to the source of the input before it (a stale loop
-    variable in get_connections): airframe.wind.{n,e,d} <- gear.gear.moment.n and
-    airframe.gear.position <- fcs.eng[2].reverse; in rto the gear yaw moment becomes a wind of
-    1e5 m/s and the airframe rejects it within 0.1 s.
   * fmpy.ssp makes no initial exchange: the instances initialise with the start values of
-    their inputs (FlightControl: the city-pair gate) and the first step runs with every input
-    at 0.
+    their inputs (FlightControl: the city-pair gate) and the first step runs with every
+    connected input at 0.
+  * fmpy.ssp cannot set String parameters: "Unsupported type: String" for fcs.mission = "rto"
+    (the SSD leaves out Strings at the FMU's start value, so the other two run as they are).
+- Three importer limits are met on our side, each with a test here: libcosim drops FMI 2.0
+  Enumeration variables, so the FMUs declare their enumerations as Integer; fmpy.ssp wires an
+  unconnected input connector to the source of the connector before it (a stale loop variable
+  in get_connections), so the SSD lists connected inputs only; and the String parameters above.
 - Their time grids differ from ours by an ulp here and there (libcosim: integer nanoseconds;
   fmpy: t += h); how much that alone changes is measured by pymaster on those grids and is the
-  tolerance the (xfailed) agreement tests would apply: GRID_TOL.
+  tolerance the agreement tests apply (libcosim; fmpy.ssp's are xfailed): GRID_TOL.
 """
 import csv
 import hashlib
@@ -156,7 +148,9 @@ XSTEP = 0.01
 # UNDEFINED_BELOW). The amplification depends erratically on the gear sub-step: measured with
 # xcheck-rto's filter actuator, 2.5 ms gave 2.6e-2, 5 ms 1.0 (an event near the stop moved by one
 # step on fmpy's grid), and the data file's 4 ms 6e-11 (both grids; cruise-turn 3e-10,
-# city-pair 2e-7).
+# city-pair 2e-7). 2026-12-17 night (after the physics review): "ns" / "accumulate" cruise-turn
+# 2.3e-10 / 1.7e-10, city-pair 6.3e-9 / 5.1e-9, rto 2.2e-6 / 2.2e-6; libcosimpy's error against
+# our run is its grid's to the digit on all three.
 # The tolerances leave a margin of 4 (rto) to 400 for model changes. They are what an importer with
 # our initialization and Jacobi coupling would have to meet (test_*_agrees_with_master).
 GRID_TOL = {"cruise-turn": 1e-8, "city-pair": 1e-4, "rto": 3e-2}
@@ -371,9 +365,9 @@ def run_libcosim(ssp, columns, n_steps):
 
 @pytest.mark.parametrize("s", AIRCRAFT)
 def test_libcosimpy_follows_its_own_algorithm(s):
-    """libcosimpy runs our SSP exactly as pymaster.LibcosimAlgorithm says (Enumerations
-    dropped, initialization iterations in Initialization Mode, Jacobi on the nanosecond grid):
-    bit for bit, and it fails at the same step where the emulation fails (rto)."""
+    """libcosimpy runs our SSP exactly as pymaster.LibcosimAlgorithm says (initialization
+    iterations in Initialization Mode, Jacobi on the nanosecond grid): bit for bit, and it
+    fails at the same step where the emulation fails (none does)."""
     ours = ours_gs(s)
     emu = pymaster.LibcosimAlgorithm(ours.ssp, XSTEP, ours.summary["end_time_s"])
     try:
@@ -394,35 +388,37 @@ def test_libcosimpy_follows_its_own_algorithm(s):
         if not np.array_equal(np.asarray(rows), np.asarray(e.rows)):
             d = np.abs(np.asarray(rows) - np.asarray(e.rows))
             raise AssertionError(f"libcosimpy vs its emulation: {int((d > 0).sum())} values differ, max {d.max():.3g}")
-    if s == "rto":
-        assert e.failed_step is not None, "rto: libcosim trims the airframe in flight (init.mode dropped)"
+    assert e.failed_step is None, f"{s}: the emulation of libcosim fails at step {e.failed_step}"
 
 
-LIBCOSIM_XFAIL = {
-    "cruise-turn": "libcosim ignores the Enumeration parameter fcs.mode = 3 (CourseChange; it "
-                   "flies the Mission mode)",
-    "rto": "libcosim ignores the Enumeration parameters airframe.init.mode = 2 (runway_rest) "
-           "and fcs.mode = 2 (RejectedTakeoff): the airframe trims in flight at the default "
-           "altitude with the gear initialised at zero kinematics, and the run fails in "
-           "initialization (the trim at 72.69 t needs more than take-off thrust) or within its "
-           "first steps (an input out of its range)",
-}
+def test_no_enumeration_variables():
+    """libcosim 0.0.6 drops FMI 2.0 Enumeration variables ("Enumeration variable type not
+    supported"), so parameters such as airframe.init.mode or fcs.mode could not be set there:
+    the product FMUs declare their enumerations as Integer (build-fmu's
+    ENUMERATIONS_AS_INTEGER), with the items in the description."""
+    from fmpy import read_model_description
+    for name in PRODUCT_FMUS:
+        md = read_model_description(str(FMU_DIR / f"{name}.fmu"), validate=False)
+        enums = [v.name for v in md.modelVariables if v.type == "Enumeration"]
+        assert enums == [], (name, enums)
+    md = read_model_description(str(FMU_DIR / "FlightControl.fmu"), validate=False)
+    mode = next(v for v in md.modelVariables if v.name == "mode")
+    assert mode.type == "Integer" and "3 = CourseChange" in mode.description, mode.description
+    assert (int(mode.min), int(mode.max)) == (1, 3)
 
 
-@pytest.mark.parametrize("s", [pytest.param(s, marks=[pytest.mark.xfail(strict=True, raises=AssertionError,
-                                                                       reason=LIBCOSIM_XFAIL[s])]
-                                             if s in LIBCOSIM_XFAIL else [])
-                               for s in AIRCRAFT])
+@pytest.mark.parametrize("s", AIRCRAFT)
 def test_libcosimpy_agrees_with_master(s):
     """libcosim couples by Jacobi and iterates the initial exchange in Initialization Mode, so it
     is compared with our Jacobi run with `init_iterations = 4`, within the time-grid tolerance
-    GRID_TOL. city-pair (no Enumeration set) agrees; the others need Enumeration parameters."""
+    GRID_TOL."""
     ours = ours_jacobi(s)
-    columns = [c for c in ours.columns if c != "fcs.fms.state"]  # an Enumeration: not in libcosim
+    columns = list(ours.columns)
     n = len(ours.data) - 1
     rows, failed, died = run_libcosim(ours.ssp, columns, n)
     assert failed is None, f"libcosim failed at step {failed} (-1: in initialization) {died or ''}"
     err, col = scaled_error(ours, columns, rows, first_row=1)
+    print(f"{s}, libcosimpy: scaled error {err:.3g} ({col})")
     assert err <= GRID_TOL[s], f"scaled error {err:.3g} ({col})"
 
 
@@ -471,12 +467,18 @@ class UnsupportedString(Exception):
     pass
 
 
-@pytest.mark.parametrize("s", AIRCRAFT)
-@pytest.mark.xfail(strict=True, raises=UnsupportedString,
-                   reason='fmpy 0.3.32 fmpy.ssp.simulation.set_value knows Real, Integer, Enumeration '
-                          'and Boolean only: the String parameters airframe.aircraft and fcs.mission '
-                          'raise "Unsupported type: String" when the FMUs are instantiated')
+@pytest.mark.parametrize("s", [
+    "cruise-turn",
+    pytest.param("rto", marks=pytest.mark.xfail(
+        strict=True, raises=UnsupportedString,
+        reason='fmpy 0.3.32 fmpy.ssp.simulation.set_value knows Real, Integer, Enumeration and '
+               'Boolean only: the String parameter fcs.mission = "rto" raises "Unsupported type: '
+               'String" when the FMUs are instantiated')),
+    "city-pair",
+])
 def test_fmpy_ssp_runs_the_aircraft(s):
+    """fmpy.ssp as it is instantiates our SSP: its String parameters at the FMUs' start values
+    (airframe.aircraft = "a320", fcs.mission = "city-pair") are not in the SSD."""
     import fmpy.ssp.simulation as sim
     ssp = ours_gs(s).ssp
     try:
@@ -487,12 +489,11 @@ def test_fmpy_ssp_runs_the_aircraft(s):
         raise
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError,
-                   reason="fmpy 0.3.32 fmpy.ssp.ssd.get_connections: for an input connector without "
-                          "a connection, start_p is left over from the connector before it, so "
-                          "airframe.gear.position <- fcs.eng[2].reverse and airframe.wind.{n,e,d} "
-                          "<- gear.gear.moment.n")
 def test_fmpy_ssp_connects_only_the_ssd_connections():
+    """fmpy 0.3.32 fmpy.ssp.ssd.get_connections wires an input connector without a connection to
+    the source of the connector before it (start_p is left over): with the unconnected inputs
+    listed, airframe.gear.position <- fcs.eng[2].reverse and airframe.wind.{n,e,d} <-
+    gear.gear.moment.n. Our SSD lists connected inputs only, so fmpy connects what it says."""
     from fmpy.ssp.simulation import add_path
     from fmpy.ssp.ssd import get_connections, read_ssd
 
@@ -538,8 +539,7 @@ def test_fmpy_ssp_follows_its_own_algorithm(s, fmpy_with_strings):
     assert np.array_equal(r["time"], np.asarray(e.times))
     got = np.column_stack([r[c].astype(float) for c in e.columns])
     assert np.array_equal(got, np.asarray(e.rows, dtype=float).reshape(got.shape))
-    if s == "rto":
-        assert e.failed_step is not None, "rto: gear.gear.moment.n drives airframe.wind.*"
+    assert e.failed_step is None, f"{s}: the emulation of fmpy.ssp fails at step {e.failed_step}"
 
 
 FMPY_XFAIL = ("fmpy.ssp makes no initial exchange: FlightControl, LandingGear and Actuators "
@@ -547,15 +547,9 @@ FMPY_XFAIL = ("fmpy.ssp makes no initial exchange: FlightControl, LandingGear an
               "gate) and the first step runs with every input at 0")
 
 
-def _fmpy_call_error():
-    from fmpy.fmi1 import FMICallException
-    return FMICallException
-
-
 @pytest.mark.parametrize("s", [
     pytest.param("cruise-turn", marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=FMPY_XFAIL)),
-    pytest.param("rto", marks=pytest.mark.xfail(strict=True, raises=_fmpy_call_error(), reason=FMPY_XFAIL +
-                 "; and the gear yaw moment fed to the wind inputs stops the run within 0.1 s")),
+    pytest.param("rto", marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=FMPY_XFAIL)),
     pytest.param("city-pair", marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=FMPY_XFAIL)),
 ])
 def test_fmpy_ssp_agrees_with_master(s, fmpy_with_strings):

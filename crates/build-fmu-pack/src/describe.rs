@@ -17,6 +17,9 @@ pub struct ModelDescription<'a> {
     pub variables: &'a [VarSpec],
     /// Enumeration types.
     pub enums: &'a [EnumType],
+    /// Declare the enumeration-typed variables as FMI `Integer`
+    /// ([`CoSimModel::ENUMERATIONS_AS_INTEGER`]).
+    pub enums_as_integer: bool,
     /// GUID (from [`build_fmu::model_guid`]).
     pub guid: String,
     /// `generationDateAndTime`, an `xs:dateTime` such as `2026-01-01T00:00:00Z`.
@@ -34,6 +37,7 @@ pub fn model_description<M: CoSimModel>() -> Result<String, String> {
         info: &M::INFO,
         variables: M::VARIABLES,
         enums: M::ENUMERATIONS,
+        enums_as_integer: M::ENUMERATIONS_AS_INTEGER,
         guid: build_fmu::model_guid::<M>(),
         generation_date: REPRODUCIBLE_DATE,
     };
@@ -55,6 +59,21 @@ pub fn esc(s: &str) -> String {
         }
     }
     o
+}
+
+/// The description of an enumeration declared as Integer: the variable's own, then its
+/// items, e.g. `Runway surface condition (0 = dry, 1 = wet, 2 = icy)`.
+fn integer_description(own: &str, e: &EnumType) -> String {
+    let items: Vec<String> = e
+        .items
+        .iter()
+        .map(|i| format!("{} = {}", i.value, i.name))
+        .collect();
+    if own.is_empty() {
+        format!("{}: {}", e.description, items.join(", "))
+    } else {
+        format!("{own} ({})", items.join(", "))
+    }
 }
 
 /// Shortest text that reads back as the same `f64`.
@@ -148,7 +167,7 @@ impl ModelDescription<'_> {
             }
             x.push_str("  </UnitDefinitions>\n");
         }
-        if !self.enums.is_empty() {
+        if !self.enums.is_empty() && !self.enums_as_integer {
             x.push_str("  <TypeDefinitions>\n");
             for e in self.enums {
                 let _ = writeln!(
@@ -187,11 +206,23 @@ impl ModelDescription<'_> {
         x.push_str("  <ModelVariables>\n");
         for (k, v) in self.variables.iter().enumerate() {
             let _ = writeln!(x, "    <!-- index {} -->", k + 1);
+            // An enumeration declared as Integer: its items in the description, its range
+            // from the items unless the table gives one.
+            let as_integer = match v.ty {
+                VarType::Enumeration(n) if self.enums_as_integer => {
+                    self.enums.iter().find(|e| e.name == n)
+                }
+                _ => None,
+            };
+            let description = match as_integer {
+                Some(e) => integer_description(v.description, e),
+                None => v.description.to_owned(),
+            };
             let mut a = format!(
                 "    <ScalarVariable name=\"{}\" valueReference=\"{}\" description=\"{}\" causality=\"{}\" variability=\"{}\"",
                 esc(v.name),
                 v.vr,
-                esc(v.description),
+                esc(&description),
                 v.causality.as_str(),
                 v.variability.as_str()
             );
@@ -210,6 +241,7 @@ impl ModelDescription<'_> {
                 VarType::Integer => ("Integer", None),
                 VarType::Boolean => ("Boolean", None),
                 VarType::String => ("String", None),
+                VarType::Enumeration(_) if as_integer.is_some() => ("Integer", None),
                 VarType::Enumeration(n) => ("Enumeration", Some(n)),
             };
             let _ = write!(t, "      <{tag}");
@@ -223,14 +255,21 @@ impl ModelDescription<'_> {
                 let _ = write!(t, " displayUnit=\"{}\"", esc(d));
             }
             let int_like = matches!(v.ty, VarType::Integer | VarType::Enumeration(_));
-            if let Some(m) = v.min {
+            let item_range = as_integer.map(|e| {
+                let values = e.items.iter().map(|i| i.value);
+                (
+                    values.clone().min().unwrap_or(0) as f64,
+                    values.max().unwrap_or(0) as f64,
+                )
+            });
+            if let Some(m) = v.min.or(item_range.map(|r| r.0)) {
                 if int_like {
                     let _ = write!(t, " min=\"{}\"", m as i64);
                 } else if v.ty == VarType::Real {
                     let _ = write!(t, " min=\"{}\"", real(m));
                 }
             }
-            if let Some(m) = v.max {
+            if let Some(m) = v.max.or(item_range.map(|r| r.1)) {
                 if int_like {
                     let _ = write!(t, " max=\"{}\"", m as i64);
                 } else if v.ty == VarType::Real {

@@ -49,6 +49,9 @@ pub fn variable_table_markdown<M: CoSimModel>() -> String {
                 VarType::Integer => "Integer".to_string(),
                 VarType::Boolean => "Boolean".to_string(),
                 VarType::String => "String".to_string(),
+                VarType::Enumeration(t) if M::ENUMERATIONS_AS_INTEGER => {
+                    format!("Integer (enumeration `{t}`)")
+                }
                 VarType::Enumeration(t) => format!("Enumeration `{t}`"),
             };
             let start = match v.start {
@@ -88,6 +91,12 @@ pub fn variable_table_markdown<M: CoSimModel>() -> String {
     }
     for e in M::ENUMERATIONS {
         let _ = writeln!(s, "## Enumeration `{}`\n\n{}\n", e.name, e.description);
+        if M::ENUMERATIONS_AS_INTEGER {
+            s.push_str(
+                "Declared as `Integer` in modelDescription.xml (libcosim drops FMI 2.0 \
+                 Enumeration variables); set with `fmi2SetInteger`, other values are rejected.\n\n",
+            );
+        }
         s.push_str("| Value | Name | Description |\n|---|---|---|\n");
         for it in e.items {
             let _ = writeln!(

@@ -227,6 +227,13 @@ pub trait CoSimModel: Clone + Send + Snapshot + 'static {
     const VARIABLES: &'static [VarSpec];
     /// Enumeration types used by the table.
     const ENUMERATIONS: &'static [EnumType] = &[];
+    /// Declare the table's enumeration-typed variables in `modelDescription.xml` as FMI
+    /// `Integer` (range from the items, the items listed in the description) rather than
+    /// `Enumeration`. On by default: libcosim 0.0.6 (the Open Simulation Platform) drops
+    /// Enumeration variables, so their parameters could not be set there. Either way the
+    /// values are set with `fmi2SetInteger` and checked against the items, and the
+    /// generated docs list the items.
+    const ENUMERATIONS_AS_INTEGER: bool = true;
     /// Files and folders (relative to the workspace root) the packager copies into
     /// the FMU's `resources/`, keeping their relative paths below `data/`.
     const RESOURCES: &'static [&'static str] = &[];

@@ -374,7 +374,7 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::enumeration("fms.state", vr::STATE, "FlightState")
         .output()
         .no_feedthrough()
-        .describe("Flight state UN, RU, TA, TO, CL, CR, DE, AP, LD"),
+        .describe("Flight state"),
     VarSpec::boolean("fms.finished", vr::FINISHED)
         .output()
         .no_feedthrough()
@@ -627,7 +627,7 @@ pub const VARIABLES: &[VarSpec] = &[
     VarSpec::enumeration("mode", vr::MODE, "FcsMode")
         .parameter()
         .start_int(1)
-        .describe("Operating mode: Mission, RejectedTakeoff or CourseChange"),
+        .describe("Operating mode"),
     VarSpec::real("decision_speed", vr::DECISION_SPEED)
         .parameter()
         .start_real(100.0 * 1852.0 / 3600.0)

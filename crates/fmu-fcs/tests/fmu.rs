@@ -55,7 +55,12 @@ fn table_is_valid() {
 fn model_description_is_ok() {
     let xml = build_fmu_pack::model_description::<FlightControl>().unwrap();
     assert!(xml.contains("modelIdentifier=\"FlightControl\""));
-    assert!(xml.contains("name=\"FlightState\""));
+    // The FlightState enumeration, declared as Integer with its items (libcosim drops
+    // Enumeration variables).
+    assert!(xml.contains(
+        "description=\"Flight state (1 = UN, 2 = RU, 3 = TA, 4 = TO, 5 = CL, 6 = CR, 7 = DE, 8 = AP, 9 = LD)\""
+    ));
+    assert!(!xml.contains("<Enumeration"));
     for n in [
         "cmd.elevator",
         "eng[1].throttle",

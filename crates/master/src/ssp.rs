@@ -2,11 +2,13 @@
 //! FMUs under `resources/`, runnable by `fmpy.ssp.simulation.simulate_ssp` and libcosimpy's
 //! `CosimExecution.from_ssp_file`.
 //!
-//! The SSD has one `root` system; one component per instance with a connector for every input,
-//! output, parameter and calculated parameter (Real, Integer, Boolean or String; enumerations
-//! are left out), the scenario's parameters as an inline `ssv:ParameterSet` in the component's
-//! `ParameterBindings`, the connections, and a `DefaultExperiment` with start and stop time.
-//! Step size and coupling are not part of SSP 1.0; importers take them as arguments.
+//! The SSD has one `root` system; one component per instance with a connector for every
+//! connected input and every output, parameter and calculated parameter (Real, Integer,
+//! Boolean or String; enumerations are left out; an unconnected input keeps its start value),
+//! the scenario's parameters as an inline `ssv:ParameterSet` in the component's
+//! `ParameterBindings` (but a String equal to the FMU's start value), the connections, and a
+//! `DefaultExperiment` with start and stop time. Step size and coupling are not part of
+//! SSP 1.0; importers take them as arguments.
 #![forbid(unsafe_code)]
 
 use std::collections::HashMap;
@@ -16,7 +18,7 @@ use std::path::Path;
 
 use crate::error::{Error, io_err};
 use crate::fmu::read_model_description;
-use crate::model_description::{Causality, ModelDescription, VarType};
+use crate::model_description::{Causality, ModelDescription, StartValue, VarType};
 use crate::scenario::{ParamValue, Scenario};
 
 const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
@@ -104,6 +106,17 @@ pub fn system_structure_xml(
             let (Some(kind), Some(ty)) = (connector_kind(v.causality), ssc_type(v.var_type)) else {
                 continue;
             };
+            // Unconnected inputs get no connector: they keep their start values. (fmpy.ssp
+            // 0.3.32 sets every input connector each step, an unconnected one to 0.0 or to
+            // the source of the connection listed before it.)
+            if v.causality == Causality::Input
+                && !scenario
+                    .connections
+                    .iter()
+                    .any(|c| c.to.instance == comp.name && c.to.variable == v.name)
+            {
+                continue;
+            }
             let _ = writeln!(
                 w,
                 r#"          <ssd:Connector name="{}" kind="{kind}"><ssc:{ty}/></ssd:Connector>"#,
@@ -111,7 +124,20 @@ pub fn system_structure_xml(
             );
         }
         let _ = writeln!(w, "        </ssd:Connectors>");
-        if !spec.parameters.is_empty() {
+        // A String parameter set to the FMU's own start value is left out: fmpy.ssp 0.3.32
+        // cannot set Strings ("Unsupported type: String"), and the value is the start anyway.
+        let at_start = |name: &str, value: &ParamValue| match (comp.model.variable(name), value) {
+            (Some(v), ParamValue::String(s)) => {
+                matches!(&v.start, Some(StartValue::String(t)) if t == s)
+            }
+            _ => false,
+        };
+        let bound: Vec<_> = spec
+            .parameters
+            .iter()
+            .filter(|p| !at_start(&p.value.0, &p.value.1))
+            .collect();
+        if !bound.is_empty() {
             let _ = writeln!(w, "        <ssd:ParameterBindings>");
             let _ = writeln!(w, "          <ssd:ParameterBinding>");
             let _ = writeln!(w, "            <ssd:ParameterValues>");
@@ -121,7 +147,7 @@ pub fn system_structure_xml(
                 esc(&spec.name)
             );
             let _ = writeln!(w, "                <ssv:Parameters>");
-            for p in &spec.parameters {
+            for p in bound {
                 let (name, value) = &p.value;
                 let var = comp
                     .model
@@ -458,6 +484,59 @@ to = "a.u"
             .map(|n| n.tag_name().name())
             .collect();
         assert_eq!(kids, ["System", "DefaultExperiment"]);
+    }
+
+    #[test]
+    fn string_parameters_at_their_start_value_are_not_bound() {
+        let text = r#"
+name = "one"
+stop_time = 1.0
+[step]
+size = 0.1
+[[fmu]]
+name = "a"
+path = "A.fmu"
+[fmu.parameters]
+k = 1.0
+"s&t" = ""
+"#;
+        let s = Scenario::parse(text, Path::new("/nowhere/one.toml")).unwrap();
+        let md = ModelDescription::parse(MD).unwrap();
+        let comps = [SspComponent {
+            name: "a",
+            source: "resources/A.fmu",
+            model: &md,
+        }];
+        let x = system_structure_xml(&s, &comps).unwrap();
+        let doc = roxmltree::Document::parse(&x).unwrap();
+        let params: Vec<&str> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name((NS_SSV, "Parameter")))
+            .map(|n| n.attribute("name").unwrap())
+            .collect();
+        // k = 1.0 is its start value too, but only Strings are left out.
+        assert_eq!(params, ["k"]);
+    }
+
+    #[test]
+    fn unconnected_inputs_have_no_connector() {
+        let mut s = scenario("");
+        s.connections.retain(|c| c.to.instance != "a");
+        let x = xml(&s).unwrap();
+        let doc = roxmltree::Document::parse(&x).unwrap();
+        let names = |comp: &str| -> Vec<String> {
+            doc.descendants()
+                .filter(|n| n.has_tag_name((NS_SSD, "Component")))
+                .find(|n| n.attribute("name") == Some(comp))
+                .unwrap()
+                .descendants()
+                .filter(|n| n.has_tag_name((NS_SSD, "Connector")))
+                .map(|n| n.attribute("name").unwrap().to_owned())
+                .collect()
+        };
+        // a.u is no longer connected; b.u still is (a.x -> b.u).
+        assert_eq!(names("a"), ["x", "k", "n", "on", "s&t"]);
+        assert_eq!(names("b"), ["x", "u", "k", "n", "on", "s&t"]);
     }
 
     #[test]
