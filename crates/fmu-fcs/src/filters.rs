@@ -145,8 +145,8 @@ impl RateLimiter {
 /// Proportional–integral controller with output limits and anti-windup.
 ///
 /// `y = kp·e + ki·∫e dt + ff`, clamped to `[min, max]`. Anti-windup: conditional
-/// integration (the integrator stops while the output is saturated and the error
-/// pushes further into the limit) and the integrator itself is kept inside the output
+/// integration (the integrator stops while the output is saturated and ki·e pushes
+/// further into the limit, for gains of either sign) and the integrator itself is kept inside the output
 /// range, so the output leaves saturation as soon as the error changes sign.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Pi {
@@ -190,9 +190,11 @@ impl Pi {
     pub fn step(&mut self, e: f64, ff: f64, dt: f64) -> f64 {
         let unsat = self.kp * e + self.integ + ff;
         let y = clamp(unsat, self.min, self.max);
-        // Conditional integration: do not integrate further into a limit.
-        let pushing_up = unsat >= self.max && e > 0.0;
-        let pushing_down = unsat <= self.min && e < 0.0;
+        // Conditional integration: do not integrate further into a limit. The integrator
+        // moves with ki·e, so the direction is that of ki·e (a negative gain reverses it).
+        let push = self.ki * e;
+        let pushing_up = unsat >= self.max && push > 0.0;
+        let pushing_down = unsat <= self.min && push < 0.0;
         if !(pushing_up || pushing_down) {
             self.integ += self.ki * clamp(e, -self.band, self.band) * dt;
         }
@@ -329,6 +331,37 @@ mod tests {
             n += 1;
             assert!(n < 50);
         }
+    }
+
+    #[test]
+    fn pi_with_negative_gains_mirrors_the_positive_one() {
+        // (kp, ki, e) and (−kp, −ki, −e) give the same output, saturated or not: the
+        // anti-windup must follow the sign of ki·e, not of e. Range 5..18 as the SRS
+        // pitch law; the error first drives the output into the upper limit for 10 s,
+        // then reverses.
+        let mut pos = Pi::new(0.6, 0.06, 5.0, 18.0);
+        let mut neg = Pi::new(-0.6, -0.06, 5.0, 18.0);
+        pos.reset(10.0);
+        neg.reset(10.0);
+        for i in 0..2000 {
+            let e = if i < 500 { 20.0 } else { -3.0 };
+            let a = pos.step(e, 0.0, 0.02);
+            let b = neg.step(-e, 0.0, 0.02);
+            assert_eq!(a.to_bits(), b.to_bits(), "step {i}: {a} vs {b}");
+            assert_eq!(pos.integ.to_bits(), neg.integ.to_bits(), "step {i}");
+        }
+        // While saturated the integrator stays where it was (it did not wind to 18).
+        let mut p = Pi::new(-0.6, -0.06, 5.0, 18.0);
+        p.reset(10.0);
+        for _ in 0..500 {
+            p.step(-20.0, 0.0, 0.02);
+        }
+        assert!(
+            p.y == 18.0 && p.integ == 10.0,
+            "y {} integ {}",
+            p.y,
+            p.integ
+        );
     }
 
     #[test]
