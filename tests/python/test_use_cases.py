@@ -174,6 +174,22 @@ def test_autoland_touches_down_in_the_touchdown_zone_and_stops_on_the_runway(aut
     assert is_subsequence(["AP", "LD"], states(s))
 
 
+def test_autoland_holds_the_centreline_on_the_final(autoland):
+    """From 500 ft to 100 ft radio altitude (before the decrab) the aircraft is on the
+    runway centreline within 0.3 m: the localizer loop's integral removes the steady offset
+    a proportional loop leaves (1.2 m at 50 deg N: the course error it needs for the bank
+    that balances the lateral Coriolis acceleration). Measured 2026-12-17 night: at most
+    0.016 m."""
+    out, _ = autoland
+    import csv
+    with open(out / "autoland.csv") as f:
+        rows = list(csv.DictReader(f))
+    final = [abs(float(r["airframe.kin.rwy.y"])) for r in rows
+             if 100 * 0.3048 < float(r["airframe.radio.alt"]) < 500 * 0.3048]
+    assert len(final) > 300
+    assert max(final) < 0.3, max(final)
+
+
 @pytest.fixture(scope="module")
 def city_pair():
     return run("city-pair")

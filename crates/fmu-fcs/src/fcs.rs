@@ -7,7 +7,10 @@ use crate::control_laws::{
 use crate::filters::{FirstOrder, RateLimiter, clamp, wrap_pi};
 use crate::flight_state::{FlightState, StateInputs, StateMachine, Thresholds};
 use crate::mission::Mission;
-use crate::modes::{Approach, GroundTrack, Landing, Takeoff, TakeoffPhase, TaxiSpeed};
+use crate::modes::{
+    Approach, GroundTrack, LOC_INTEGRAL_BAND, LOC_INTEGRAL_MAX, LOC_INTEGRAL_TIME, Landing,
+    Takeoff, TakeoffPhase, TaxiSpeed,
+};
 use crate::nav::{self, LatLon};
 use crate::trajectory::{Reference, Tracker, Trajectory};
 use crate::units::{DEG, FT, G0, KT, RHO0};
@@ -851,8 +854,18 @@ impl Fcs {
                 } else {
                     xtk
                 };
+                if st.approach.loc_captured && y.abs() < LOC_INTEGRAL_BAND {
+                    st.approach.loc_integral = clamp(
+                        st.approach.loc_integral + y / LOC_INTEGRAL_TIME * dt,
+                        -LOC_INTEGRAL_MAX,
+                        LOC_INTEGRAL_MAX,
+                    );
+                }
                 let l = (v * 15.0).clamp(300.0, 3000.0);
-                g.chi_cmd = rf.chi - (y / l).atan().clamp(-30.0 * DEG, 30.0 * DEG);
+                g.chi_cmd = rf.chi
+                    - ((y + st.approach.loc_integral) / l)
+                        .atan()
+                        .clamp(-30.0 * DEG, 30.0 * DEG);
                 cmd.gear_down = height < 2000.0 * FT || dist_thr < 15_000.0;
                 flap_c = if v_c < 150.0 * KT {
                     self.params.flap_landing

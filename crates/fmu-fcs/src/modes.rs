@@ -327,6 +327,9 @@ pub struct Approach {
     pub flare_pi: Pi,
     /// Retard throttle ramp.
     pub retard_ramp: RateLimiter,
+    /// Localizer integral (m): the lateral offset integrated over
+    /// [`LOC_INTEGRAL_TIME`], added to the offset the course command steers out.
+    pub loc_integral: f64,
 }
 impl_snapshot!(Approach {
     loc_captured,
@@ -339,8 +342,21 @@ impl_snapshot!(Approach {
     theta_engage,
     t_flare,
     flare_pi,
-    retard_ramp
+    retard_ramp,
+    loc_integral
 });
+
+/// Integral time of the localizer loop (s). The loop steers the course onto the line
+/// with χ_c = χ_rwy − atan((y + I)/L), L = 15·V, so ẏ ≈ −(V/L)(y + I) with İ = y/T_i:
+/// s² + s/15 + 1/(15·T_i) = 0, critically damped at T_i = 60 s. Without it a steady
+/// side force leaves a steady offset: the 0.05° bank that balances the lateral Coriolis
+/// acceleration on a final at 50° N needs a 0.06° course error, 1.2 m at 70 m/s.
+pub const LOC_INTEGRAL_TIME: f64 = 60.0;
+/// The localizer integral runs only within this offset of the line (m), so a capture
+/// from far out does not wind it up.
+pub const LOC_INTEGRAL_BAND: f64 = 30.0;
+/// Bound of the localizer integral (m of equivalent offset).
+pub const LOC_INTEGRAL_MAX: f64 = 10.0;
 
 impl Default for Approach {
     fn default() -> Self {
@@ -362,6 +378,7 @@ impl Default for Approach {
             // sinks at over 1 m/s.
             flare_pi: Pi::new(0.5, 0.2, -5.0 * DEG, 5.0 * DEG),
             retard_ramp: RateLimiter::new(1.0 / 3.0),
+            loc_integral: 0.0,
         }
     }
 }
