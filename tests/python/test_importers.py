@@ -30,8 +30,8 @@ cases cruise-turn, rto and city-pair-short themselves:
 - Three importer limits are met on our side, each with a test here: libcosim drops FMI 2.0
   Enumeration variables, so the FMUs declare their enumerations as Integer; fmpy.ssp wires an
   unconnected input connector to the source of the connector before it (a stale loop variable
-  in get_connections), so the SSD lists only connected (or parameter-set) inputs; and the
-  String parameters above.
+  in get_connections), so the SSD lists connected inputs only; and the String parameters
+  above.
 - Their time grids differ from ours by an ulp here and there (libcosim: integer nanoseconds;
   fmpy: t += h); how much that alone changes is measured by pymaster on those grids and is the
   tolerance the agreement tests apply (libcosim; fmpy.ssp's are xfailed): GRID_TOL.

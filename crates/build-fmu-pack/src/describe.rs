@@ -241,7 +241,7 @@ impl ModelDescription<'_> {
                 VarType::Integer => ("Integer", None),
                 VarType::Boolean => ("Boolean", None),
                 VarType::String => ("String", None),
-                VarType::Enumeration(_) if as_integer.is_some() => ("Integer", None),
+                VarType::Enumeration(_) if self.enums_as_integer => ("Integer", None),
                 VarType::Enumeration(n) => ("Enumeration", Some(n)),
             };
             let _ = write!(t, "      <{tag}");

@@ -66,7 +66,17 @@ pub fn variable_table_markdown<M: CoSimModel>() -> String {
                 (Some(u), None) => u.to_string(),
                 _ => String::new(),
             };
-            let range = match (v.min, v.max) {
+            // An enumeration's range is that of its items unless the table gives one.
+            let items = match v.ty {
+                VarType::Enumeration(t) => M::ENUMERATIONS.iter().find(|e| e.name == t),
+                _ => None,
+            };
+            let item_min = items.and_then(|e| e.items.iter().map(|i| i.value).min());
+            let item_max = items.and_then(|e| e.items.iter().map(|i| i.value).max());
+            let range = match (
+                v.min.or(item_min.map(f64::from)),
+                v.max.or(item_max.map(f64::from)),
+            ) {
                 (None, None) => String::new(),
                 (a, b) => format!(
                     "{} … {}",
@@ -93,8 +103,9 @@ pub fn variable_table_markdown<M: CoSimModel>() -> String {
         let _ = writeln!(s, "## Enumeration `{}`\n\n{}\n", e.name, e.description);
         if M::ENUMERATIONS_AS_INTEGER {
             s.push_str(
-                "Declared as `Integer` in modelDescription.xml (libcosim drops FMI 2.0 \
-                 Enumeration variables); set with `fmi2SetInteger`, other values are rejected.\n\n",
+                "Declared as `Integer` in modelDescription.xml, with the items' range (libcosim \
+                 drops FMI 2.0 Enumeration variables); setting a value that is no item is \
+                 rejected.\n\n",
             );
         }
         s.push_str("| Value | Name | Description |\n|---|---|---|\n");

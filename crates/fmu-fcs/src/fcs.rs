@@ -747,7 +747,9 @@ impl Fcs {
                         st.cmd.throttle[0]
                     };
                     st.tecs.reset(thr0, s.theta);
-                    st.approach = Approach { ..st.approach };
+                    // A new approach (also after leaving AP for CL or DE): captures,
+                    // flare, retard and the localizer integral start afresh.
+                    st.approach.restart();
                     st.ap_v_max = s.tas.max(self.params.v_app * tas_per_cas(s));
                     st.ap_h_hold = s.h;
                 }

@@ -384,6 +384,17 @@ impl Default for Approach {
 }
 
 impl Approach {
+    /// Start a new approach: the run-time state as at the default, the configuration
+    /// (flare and retard heights, touchdown sink rate) kept.
+    pub fn restart(&mut self) {
+        *self = Self {
+            flare_height: self.flare_height,
+            retard_height: self.retard_height,
+            td_sink: self.td_sink,
+            ..Self::default()
+        };
+    }
+
     /// Engage the variable-τ flare (physics.md §7.1–7.2) at height `h` (m) with sink
     /// rate `sink` (m/s, positive down) and ground speed `vg`.
     pub fn engage_flare(&mut self, h: f64, sink: f64, vg: f64, gamma: f64, theta: f64) {
@@ -520,6 +531,26 @@ mod tests {
     /// throttle (CFM56-5B4, aircraft-data.md), brakes 0.3 g per unit. After the 60 s
     /// acceleration the speed stays within 0.15 m/s of the command, never more than
     /// 0.05 m/s below the deadband's `v_c + 0.1`, and does so for several commands.
+    #[test]
+    fn a_new_approach_starts_afresh_and_keeps_its_configuration() {
+        let mut a = Approach {
+            flare_height: 40.0 * FT,
+            ..Approach::default()
+        };
+        a.loc_captured = true;
+        a.gs_captured = true;
+        a.flare = true;
+        a.retard = true;
+        a.t_flare = 3.0;
+        a.loc_integral = 2.5;
+        a.restart();
+        let fresh = Approach {
+            flare_height: 40.0 * FT,
+            ..Approach::default()
+        };
+        assert_eq!(a, fresh);
+    }
+
     #[test]
     fn taxi_speed_tracks_the_command_with_idle_thrust_excess() {
         let m = 65_000.0;

@@ -2,10 +2,10 @@
 //! FMUs under `resources/`, runnable by `fmpy.ssp.simulation.simulate_ssp` and libcosimpy's
 //! `CosimExecution.from_ssp_file`.
 //!
-//! The SSD has one `root` system; one component per instance with a connector for every input
-//! that is connected or set by a parameter and for every output, parameter and calculated
-//! parameter (Real, Integer, Boolean or String; enumerations are left out; another input keeps
-//! its start value),
+//! The SSD has one `root` system; one component per instance with a connector for every
+//! connected input and every output, parameter and calculated parameter (Real, Integer,
+//! Boolean or String; FMI Enumerations are left out, and the product FMUs declare theirs as
+//! Integer; an unconnected input keeps its start value or the one a binding gives it),
 //! the scenario's parameters as an inline `ssv:ParameterSet` in the component's
 //! `ParameterBindings` (but a String equal to the FMU's start value), the connections, and a
 //! `DefaultExperiment` with start and stop time. Step size and coupling are not part of
@@ -107,15 +107,16 @@ pub fn system_structure_xml(
             let (Some(kind), Some(ty)) = (connector_kind(v.causality), ssc_type(v.var_type)) else {
                 continue;
             };
-            // An input neither connected nor bound by a parameter gets no connector: it keeps
-            // its start value. (fmpy.ssp 0.3.32 sets every input connector each step, an
-            // unconnected one to 0.0 or to the source of the connection listed before it.)
+            // An unconnected input gets no connector: it keeps its start value or the one a
+            // parameter binding gives it (bindings name the FMU's variables, which importers
+            // resolve through its model description). fmpy.ssp 0.3.32 sets every input
+            // connector each step, an unconnected one to 0.0 or to the source of the
+            // connection listed before it.
             if v.causality == Causality::Input
                 && !scenario
                     .connections
                     .iter()
                     .any(|c| c.to.instance == comp.name && c.to.variable == v.name)
-                && !spec.parameters.iter().any(|p| p.value.0 == v.name)
             {
                 continue;
             }
@@ -539,7 +540,8 @@ k = 1.0
         // a.u is no longer connected; b.u still is (a.x -> b.u).
         assert_eq!(names("a"), ["x", "k", "n", "on", "s&t"]);
         assert_eq!(names("b"), ["x", "u", "k", "n", "on", "s&t"]);
-        // An input set by a parameter keeps its connector (its binding names it).
+        // An unconnected input set by a parameter has no connector either; its binding
+        // names the FMU variable.
         let mut s = scenario("");
         s.connections.retain(|c| c.to.instance != "a");
         let mut bound = s.fmus[0].parameters[0].clone();
@@ -547,16 +549,21 @@ k = 1.0
         s.fmus[0].parameters.push(bound);
         let x = xml(&s).unwrap();
         let doc = roxmltree::Document::parse(&x).unwrap();
-        let a: Vec<&str> = doc
+        let a = doc
             .descendants()
             .filter(|n| n.has_tag_name((NS_SSD, "Component")))
             .find(|n| n.attribute("name") == Some("a"))
-            .unwrap()
+            .unwrap();
+        let connectors: Vec<&str> = a
             .descendants()
             .filter(|n| n.has_tag_name((NS_SSD, "Connector")))
             .map(|n| n.attribute("name").unwrap())
             .collect();
-        assert_eq!(a, ["x", "u", "k", "n", "on", "s&t"]);
+        assert_eq!(connectors, ["x", "k", "n", "on", "s&t"]);
+        assert!(
+            a.descendants()
+                .any(|n| n.has_tag_name((NS_SSV, "Parameter")) && n.attribute("name") == Some("u"))
+        );
     }
 
     #[test]
