@@ -372,7 +372,8 @@ impl GearSet {
             let c = Dcm::from_euler(euler[0], euler[1], euler[2]);
             pos = add(pos, scale(c.to_runway(kin.vel), h));
             for i in 0..LEGS {
-                legs_out[i] = self.step_leg(i, inputs, commands[i], &c, pos, h, &curve);
+                let slip = legs_out[i].slip;
+                legs_out[i] = self.step_leg(i, inputs, commands[i], &c, pos, h, &curve, slip);
             }
         }
         if inputs.gear_down {
@@ -456,7 +457,8 @@ impl GearSet {
 
     #[allow(clippy::too_many_arguments)]
     /// One sub-step `h` of leg `i` (its data borrowed in place, not copied: a `LegData` is
-    /// large and this runs per leg and sub-step).
+    /// large and this runs per leg and sub-step). `prev_slip` is the leg's slip ratio at the
+    /// end of the previous sub-step, which the slip controller samples.
     fn step_leg(
         &mut self,
         i: usize,
@@ -466,6 +468,7 @@ impl GearSet {
         pos: V3,
         h: f64,
         curve: &LongitudinalCurve,
+        prev_slip: f64,
     ) -> LegOutputs {
         let kin = &inputs.kin;
         let d = &self.data.legs[i];
@@ -477,7 +480,6 @@ impl GearSet {
             Some(sp) => leg.steering.step(sp, inputs.steer_cmd, h),
             None => 0.0,
         };
-        let prev_slip = self.out.legs[i].slip;
         if !inputs.gear_down {
             leg.wheel.lift_off();
             // Retracting, the main wheels are braked (A320: braked automatically on gear retraction

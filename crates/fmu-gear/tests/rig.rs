@@ -500,7 +500,7 @@ fn max_braking_ordered_by_runway_condition() {
     }
     // anti-skid variants on wet: efficiency ordering on-off < quasi < fully modulating; the slip
     // controller holds the slip at the friction peak, so it beats the quasi-modulating one
-    // (2.73 against 2.61 m/s² of the fully modulating today); no anti-skid locks the wheels,
+    // (2.91 against 2.38 m/s² of the fully modulating, 2026-12-17 night); no anti-skid locks the wheels,
     // which slide at the below-peak friction: worse than fully modulating.
     let wet = RunwayCondition::new(Surface::Wet, 0.0);
     let mut line = String::from("wet, anti-skid:");
@@ -956,11 +956,12 @@ fn substep_study() {
     // 2026-12-17, and for the rows up to 2 ms never looser than the bounds of the earlier
     // study (peak 0.4 %, stroke 0.1 %, dry 8 cm, creep 10 %). Measured at the data file's
     // 4 ms: peak +0.26 %, stroke +0.04 %, dry +9 cm of 294 m, ice +0.74 m of 3,511 m (first
-    // order, +0.15 m at 1 ms), wet slip-controller −11.0 m of 475 m (−2.3 %, first order:
-    // −0.48 % at 0.5 ms), creep +0.4 %. The ice and slip-controller rows moved with the
-    // wheel now driven by the friction-limited force and the patch damper faded out at speed
-    // (the wheel–patch mode is then damped by the relaxation alone, and the slip controller,
-    // sampled at H, sees it), and the icy stop with the anti-skid cap that leaves room for the
+    // order, +0.15 m at 1 ms), wet slip-controller +0.04 m of 455 m (9e-5; +0.012 m at
+    // 1 ms), creep +0.4 %. The slip controller samples the slip at every sub-step since
+    // 2026-12-17 (night); sampled once per communication step it had stopped in 475 m at
+    // 0.125 ms and 11.0 m (2.3 %) shorter at 4 ms, the wheel–patch mode being damped by the
+    // relaxation alone once the wheel is driven by the friction-limited force and the patch
+    // damper fades out at speed. The ice row moved with that wheel, and the icy stop with the anti-skid cap that leaves room for the
     // rolling resistance (η·μ = 0.04, was the full μ = 0.05 at the edge of locking). The dry
     // stop is +0.12 m at 5 ms (4.2e-4).
     let names = [
@@ -972,11 +973,11 @@ fn substep_study() {
         "parked creep",
     ];
     let bounds: [[f64; 6]; 5] = [
-        [1e-3, 2e-4, 1e-4, 4e-5, 8e-3, 1e-2],       // 0.5 ms
-        [2e-3, 4e-4, 1.5e-4, 1e-4, 1.5e-2, 1.5e-2], // 1 ms
-        [4e-3, 8e-4, 2.5e-4, 2e-4, 2.5e-2, 3e-2],   // 2 ms
-        [6e-3, 1.2e-3, 4e-4, 4e-4, 3.5e-2, 5e-2],   // 4 ms
-        [8e-3, 1.6e-3, 8e-4, 6e-4, 4.5e-2, 7e-2],   // 5 ms
+        [1e-3, 2e-4, 1e-4, 4e-5, 5e-5, 1e-2],     // 0.5 ms
+        [2e-3, 4e-4, 1.5e-4, 1e-4, 1e-4, 1.5e-2], // 1 ms
+        [4e-3, 8e-4, 2.5e-4, 2e-4, 2e-4, 3e-2],   // 2 ms
+        [6e-3, 1.2e-3, 4e-4, 4e-4, 3e-4, 5e-2],   // 4 ms
+        [8e-3, 1.6e-3, 8e-4, 6e-4, 4e-4, 7e-2],   // 5 ms
     ];
     let r0 = rows[0];
     for ((substep, r), bound) in substeps.iter().zip(&rows).skip(1).zip(&bounds) {
