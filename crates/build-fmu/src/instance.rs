@@ -709,16 +709,31 @@ impl<M: CoSimModel> Instance<M> {
             let s = self.spec(Store::Integer, vr);
             let xf = f64::from(x);
             let mut ok = !(s.min.is_some_and(|lo| xf < lo) || s.max.is_some_and(|hi| xf > hi));
-            if let crate::variables::VarType::Enumeration(t) = s.ty {
-                ok &= M::ENUMERATIONS
-                    .iter()
-                    .find(|e| e.name == t)
-                    .is_some_and(|e| e.items.iter().any(|i| i.value == x));
+            let items = match s.ty {
+                crate::variables::VarType::Enumeration(t) => {
+                    M::ENUMERATIONS.iter().find(|e| e.name == t)
+                }
+                _ => None,
+            };
+            if let crate::variables::VarType::Enumeration(_) = s.ty {
+                ok &= items.is_some_and(|e| e.items.iter().any(|i| i.value == x));
             }
             if !ok {
+                // An enumeration's items are named in the message: a tool that shows the
+                // variable as an Integer (ENUMERATIONS_AS_INTEGER) has no other list of them.
+                let allowed = items
+                    .map(|e| {
+                        let v: Vec<String> = e
+                            .items
+                            .iter()
+                            .map(|i| format!("{} = {}", i.value, i.name))
+                            .collect();
+                        format!(" (allowed: {})", v.join(", "))
+                    })
+                    .unwrap_or_default();
                 return self.error(
                     "fmi2SetInteger",
-                    &format!("value {x} is not allowed for `{}`", s.name),
+                    &format!("value {x} is not allowed for `{}`{allowed}", s.name),
                 );
             }
         }

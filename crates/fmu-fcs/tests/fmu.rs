@@ -52,6 +52,20 @@ fn table_is_valid() {
 }
 
 #[test]
+fn a_mode_that_is_no_item_is_refused_with_the_items_named() {
+    // `mode` is an enumeration declared as Integer: the refusal names the allowed items, the
+    // only list of them a tool showing an Integer has besides the description.
+    let mut h = Harness::<FlightControl>::new(Some(resources())).unwrap();
+    let e = h.set_int("mode", 4).unwrap_err();
+    assert!(
+        e.contains("value 4 is not allowed for `mode` (allowed: 1 = Mission, 2 = RejectedTakeoff, 3 = CourseChange)"),
+        "{e}"
+    );
+    let mut h = Harness::<FlightControl>::new(Some(resources())).unwrap();
+    h.set_int("mode", 3).unwrap();
+}
+
+#[test]
 fn model_description_is_ok() {
     let xml = build_fmu_pack::model_description::<FlightControl>().unwrap();
     assert!(xml.contains("modelIdentifier=\"FlightControl\""));
