@@ -491,34 +491,21 @@ to = "a.u"
 
     #[test]
     fn string_parameters_at_their_start_value_are_not_bound() {
-        let text = r#"
-name = "one"
-stop_time = 1.0
-[step]
-size = 0.1
-[[fmu]]
-name = "a"
-path = "A.fmu"
-[fmu.parameters]
-k = 1.0
-"s&t" = ""
-"#;
-        let s = Scenario::parse(text, Path::new("/nowhere/one.toml")).unwrap();
-        let md = ModelDescription::parse(MD).unwrap();
-        let comps = [SspComponent {
-            name: "a",
-            source: "resources/A.fmu",
-            model: &md,
-        }];
-        let x = system_structure_xml(&s, &comps).unwrap();
+        // "s&t" set to its start value "": left out; the others are bound as they are.
+        let mut s = scenario("");
+        for p in &mut s.fmus[0].parameters {
+            if p.value.0 == "s&t" {
+                p.value.1 = ParamValue::String(String::new());
+            }
+        }
+        let x = xml(&s).unwrap();
         let doc = roxmltree::Document::parse(&x).unwrap();
         let params: Vec<&str> = doc
             .descendants()
             .filter(|n| n.has_tag_name((NS_SSV, "Parameter")))
             .map(|n| n.attribute("name").unwrap())
             .collect();
-        // k = 1.0 is its start value too, but only Strings are left out.
-        assert_eq!(params, ["k"]);
+        assert_eq!(params, ["k", "n", "on"]);
     }
 
     #[test]
