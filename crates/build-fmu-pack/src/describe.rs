@@ -64,15 +64,10 @@ pub fn esc(s: &str) -> String {
 /// The description of an enumeration declared as Integer: the variable's own, then its
 /// items, e.g. `Runway surface condition (0 = dry, 1 = wet, 2 = icy)`.
 fn integer_description(own: &str, e: &EnumType) -> String {
-    let items: Vec<String> = e
-        .items
-        .iter()
-        .map(|i| format!("{} = {}", i.value, i.name))
-        .collect();
     if own.is_empty() {
-        format!("{}: {}", e.description, items.join(", "))
+        format!("{}: {}", e.description, e.items_text())
     } else {
-        format!("{own} ({})", items.join(", "))
+        format!("{own} ({})", e.items_text())
     }
 }
 
@@ -255,21 +250,15 @@ impl ModelDescription<'_> {
                 let _ = write!(t, " displayUnit=\"{}\"", esc(d));
             }
             let int_like = matches!(v.ty, VarType::Integer | VarType::Enumeration(_));
-            let item_range = as_integer.map(|e| {
-                let values = e.items.iter().map(|i| i.value);
-                (
-                    values.clone().min().unwrap_or(0) as f64,
-                    values.max().unwrap_or(0) as f64,
-                )
-            });
-            if let Some(m) = v.min.or(item_range.map(|r| r.0)) {
+            let item_range = as_integer.and_then(EnumType::value_range);
+            if let Some(m) = v.min.or(item_range.map(|r| f64::from(r.0))) {
                 if int_like {
                     let _ = write!(t, " min=\"{}\"", m as i64);
                 } else if v.ty == VarType::Real {
                     let _ = write!(t, " min=\"{}\"", real(m));
                 }
             }
-            if let Some(m) = v.max.or(item_range.map(|r| r.1)) {
+            if let Some(m) = v.max.or(item_range.map(|r| f64::from(r.1))) {
                 if int_like {
                     let _ = write!(t, " max=\"{}\"", m as i64);
                 } else if v.ty == VarType::Real {

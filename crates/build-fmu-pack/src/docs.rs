@@ -1,7 +1,7 @@
 //! Generated documentation of a model's variables (`documentation/variables.md`
 //! in the FMU, and the per-FMU tables in `docs/`).
 
-use build_fmu::{Causality, CoSimModel, Start, VarType};
+use build_fmu::{Causality, CoSimModel, EnumType, Start, VarType};
 use std::fmt::Write;
 
 fn cell(s: &str) -> String {
@@ -71,11 +71,10 @@ pub fn variable_table_markdown<M: CoSimModel>() -> String {
                 VarType::Enumeration(t) => M::ENUMERATIONS.iter().find(|e| e.name == t),
                 _ => None,
             };
-            let item_min = items.and_then(|e| e.items.iter().map(|i| i.value).min());
-            let item_max = items.and_then(|e| e.items.iter().map(|i| i.value).max());
+            let item_range = items.and_then(EnumType::value_range);
             let range = match (
-                v.min.or(item_min.map(f64::from)),
-                v.max.or(item_max.map(f64::from)),
+                v.min.or(item_range.map(|r| f64::from(r.0))),
+                v.max.or(item_range.map(|r| f64::from(r.1))),
             ) {
                 (None, None) => String::new(),
                 (a, b) => format!(

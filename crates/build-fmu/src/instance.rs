@@ -716,20 +716,13 @@ impl<M: CoSimModel> Instance<M> {
                 _ => None,
             };
             if let crate::variables::VarType::Enumeration(_) = s.ty {
-                ok &= items.is_some_and(|e| e.items.iter().any(|i| i.value == x));
+                ok &= items.is_some_and(|e| e.has_value(x));
             }
             if !ok {
                 // An enumeration's items are named in the message: a tool that shows the
                 // variable as an Integer (ENUMERATIONS_AS_INTEGER) has no other list of them.
                 let allowed = items
-                    .map(|e| {
-                        let v: Vec<String> = e
-                            .items
-                            .iter()
-                            .map(|i| format!("{} = {}", i.value, i.name))
-                            .collect();
-                        format!(" (allowed: {})", v.join(", "))
-                    })
+                    .map(|e| format!(" (allowed: {})", e.items_text()))
                     .unwrap_or_default();
                 return self.error(
                     "fmi2SetInteger",

@@ -425,6 +425,30 @@ pub struct EnumType {
     pub items: &'static [EnumItem],
 }
 
+impl EnumType {
+    /// The items as text, e.g. `1 = Mission, 2 = RejectedTakeoff` (for descriptions and
+    /// messages where the type is shown as an Integer).
+    pub fn items_text(&self) -> String {
+        let items: Vec<String> = self
+            .items
+            .iter()
+            .map(|i| format!("{} = {}", i.value, i.name))
+            .collect();
+        items.join(", ")
+    }
+
+    /// Smallest and largest item value (`None` without items).
+    pub fn value_range(&self) -> Option<(i32, i32)> {
+        let values = self.items.iter().map(|i| i.value);
+        Some((values.clone().min()?, values.max()?))
+    }
+
+    /// Whether `x` is the value of one of the items.
+    pub fn has_value(&self, x: i32) -> bool {
+        self.items.iter().any(|i| i.value == x)
+    }
+}
+
 /// Why a variable table is not acceptable.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TableError(pub String);
@@ -614,7 +638,7 @@ pub fn check_enums(table: &[VarSpec], enums: &[EnumType]) -> Result<(), TableErr
                 )));
             };
             if let Start::Integer(s) = v.start
-                && !e.items.iter().any(|i| i.value == s)
+                && !e.has_value(s)
             {
                 return Err(TableError(format!(
                     "variable `{}`: start {s} is not an item of `{t}`",
@@ -624,4 +648,43 @@ pub fn check_enums(table: &[VarSpec], enums: &[EnumType]) -> Result<(), TableErr
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn enum_type_items_text_range_and_membership() {
+        const GAPPED: EnumType = EnumType {
+            name: "Gapped",
+            description: "Items with a gap and a negative value",
+            items: &[
+                EnumItem {
+                    name: "off",
+                    value: -1,
+                    description: "",
+                },
+                EnumItem {
+                    name: "low",
+                    value: 2,
+                    description: "",
+                },
+                EnumItem {
+                    name: "high",
+                    value: 7,
+                    description: "",
+                },
+            ],
+        };
+        assert_eq!(GAPPED.items_text(), "-1 = off, 2 = low, 7 = high");
+        assert_eq!(GAPPED.value_range(), Some((-1, 7)));
+        assert!(GAPPED.has_value(2) && !GAPPED.has_value(3) && !GAPPED.has_value(0));
+        let empty = EnumType {
+            items: &[],
+            ..GAPPED
+        };
+        assert_eq!(empty.value_range(), None);
+        assert_eq!(empty.items_text(), "");
+    }
 }
