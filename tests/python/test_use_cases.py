@@ -6,6 +6,7 @@ The numbers come from the run's summary.json (`metrics`, computed by xtask/src/m
 from the CSV); docs/validation.md lists the measured values."""
 import csv
 import json
+import math
 import pathlib
 import subprocess
 import tempfile
@@ -181,13 +182,36 @@ def test_autoland_holds_the_centreline_on_the_final(autoland):
     that balances the lateral Coriolis acceleration). Measured 2026-12-17 night: at most
     0.016 m."""
     out, _ = autoland
-    import csv
     with open(out / "autoland.csv") as f:
         rows = list(csv.DictReader(f))
     final = [abs(float(r["airframe.kin.rwy.y"])) for r in rows
              if 100 * 0.3048 < float(r["airframe.radio.alt"]) < 500 * 0.3048]
     assert len(final) > 300
     assert max(final) < 0.3, max(final)
+
+
+def test_autoland_approach_within_the_a320_ads_b_statistics(autoland):
+    """The final approach and touchdown against OpenAP's WRAP statistics of A320 flights
+    (ADS-B; physics.md §7.3, aircraft-data.md §3): final-approach airspeed 72.4 ± 3.5 m/s,
+    vertical rate 3.55 ± 0.39 m/s, approach angle 3.06°, touchdown speed 69.4 ± 4.6 m/s. The
+    final approach is taken from 1 000 ft to 100 ft radio altitude. Measured 2026-12-17 night:
+    71.5 m/s, 3.78 m/s, 3.03°, 68.1 m/s."""
+    out, s = autoland
+    with open(out / "autoland.csv") as f:
+        rows = list(csv.DictReader(f))
+    ft = 0.3048
+    final = [r for r in rows if float(r["fcs.fms.state"]) == 8
+             and 100 * ft < float(r["airframe.radio.alt"]) < 1000 * ft]
+    assert len(final) > 500
+    tas = sum(float(r["airframe.air.tas"]) for r in final) / len(final)
+    sink = sum(float(r["airframe.nav.vd"]) for r in final) / len(final)
+    angle = sum(math.degrees(math.atan2(float(r["airframe.nav.vd"]), float(r["airframe.nav.gs"])))
+                for r in final) / len(final)
+    v_td = s["metrics"]["touchdown_ground_speed_kt"] * 0.514444
+    assert abs(tas - 72.4) < 3.5, tas
+    assert abs(sink - 3.55) < 0.39, sink
+    assert abs(angle - 3.06) < 0.15, angle
+    assert abs(v_td - 69.4) < 4.6, v_td
 
 
 @pytest.fixture(scope="module")
