@@ -105,6 +105,25 @@ def test_rejected_takeoff_stops_near_the_papers_distance(rto):
     assert 2.0 < m["max_deceleration_mps2"] < 6.0
 
 
+def test_rejected_takeoff_of_the_airbus_example_stops_within_its_asda():
+    """The Airbus training example (aircraft-data.md §6): 55.8 t, dry, 10 kt tailwind, V1 118 kt,
+    ASDA 1 500 m, run as a sweep row of the rto scenario (docs/examples/rto-airbus-asd.csv). The
+    accelerate-stop distance must fit the 1 500 m available; a point-mass estimate without
+    reversers gives 1.30-1.44 km for braking friction 0.45-0.35, ours brakes with reversers and
+    the anti-skid's 0.56, so it may be somewhat shorter. Measured 2026-12-17 night: abort at
+    128.4 kt ground speed after 676 m, stop at 1 207 m. (Before the α-rate fix of that night
+    the tailwind over the aircraft at rest, α flipping between -π and π, pushed it backwards
+    and the run ended at -38 m.)"""
+    out = pathlib.Path(tempfile.mkdtemp(prefix="asd-"))
+    subprocess.run(["cargo", "xtask", "sweep", "rto", str(ROOT / "docs/examples/rto-airbus-asd.csv"),
+                    "--no-package", "--out", str(out)], cwd=ROOT, check=True, capture_output=True)
+    with open(out / "sweep" / "rto" / "rto-airbus-asd.csv") as f:
+        (row,) = list(csv.DictReader(f))
+    assert row["status"] == "stopped", row
+    assert abs(float(row["decision_speed_kt"]) - 128.0) < 2.0, row
+    assert 1000.0 < float(row["stop_distance_m"]) <= 1500.0, row
+
+
 def with_fixed_step(scenario, size):
     """scenarios/<scenario>.toml renamed <scenario>-<ms>ms with its [step] table replaced by a
     fixed step of `size` s, written with aircraft-system.toml into a temporary directory;

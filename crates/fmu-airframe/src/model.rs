@@ -329,14 +329,28 @@ impl Airframe {
                     .fuel_flow;
             }
             self.state.fuel_used += self.aircraft.mass.burn(&mut self.state.mass, ff * h);
-            self.state.alpha_dot = if ad.tas > self.aircraft.aero.reference.min_airspeed {
-                (ad.alpha - self.state.alpha_prev) / h
-            } else {
-                0.0
-            };
+            self.state.alpha_dot = alpha_rate(
+                ad.alpha,
+                self.state.alpha_prev,
+                h,
+                ad.tas > self.aircraft.aero.reference.min_airspeed,
+            );
             self.state.alpha_prev = ad.alpha;
             self.state.time += h;
         }
+    }
+}
+
+/// α̇ (rad/s) over a step `h` from `alpha_prev` to `alpha` (rad), 0 when the airspeed is
+/// below the aerodynamic floor (`flowing` false). The difference is taken on the circle: α is
+/// atan2(w, u) in (−π, π], and in reversed flow (a tailwind over an aircraft at rest, u < 0 in
+/// the air) it jumps between −π and π from one step to the next, which as a plain difference
+/// was an α̇ of 2π/h and, through the α̇ terms, a force of hundreds of kN.
+pub fn alpha_rate(alpha: f64, alpha_prev: f64, h: f64, flowing: bool) -> f64 {
+    if flowing {
+        environment::linalg::wrap_pi(alpha - alpha_prev) / h
+    } else {
+        0.0
     }
 }
 
@@ -723,5 +737,27 @@ mod specific_force_tests {
             assert_eq!(f.coeffs.cd.to_bits(), b.coeffs.cd.to_bits());
             assert_eq!(f.coeffs.cy.to_bits(), b.coeffs.cy.to_bits());
         }
+    }
+}
+
+#[cfg(test)]
+mod alpha_rate_tests {
+    use super::alpha_rate;
+    use std::f64::consts::PI;
+
+    /// In reversed flow α sits at ±π and crosses from one sign to the other between steps:
+    /// the rate is the small turn on the circle, not 2π/h.
+    #[test]
+    fn alpha_rate_is_taken_on_the_circle() {
+        let h = 0.02;
+        let (a0, a1) = (PI - 0.001, -PI + 0.002);
+        let r = alpha_rate(a1, a0, h, true);
+        assert!((r - 0.003 / h).abs() < 1e-9, "{r}");
+        assert!((alpha_rate(a0, a1, h, true) + 0.003 / h).abs() < 1e-9);
+        // Forward flow: the plain difference, bit for bit.
+        let (b0, b1) = (0.05, 0.0512);
+        assert_eq!(alpha_rate(b1, b0, h, true), (b1 - b0) / h);
+        // Below the aerodynamic airspeed floor: no rate.
+        assert_eq!(alpha_rate(a1, a0, h, false), 0.0);
     }
 }
