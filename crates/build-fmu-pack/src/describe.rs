@@ -203,12 +203,7 @@ impl ModelDescription<'_> {
             let _ = writeln!(x, "    <!-- index {} -->", k + 1);
             // An enumeration declared as Integer: its items in the description, its range
             // from the items unless the table gives one.
-            let as_integer = match v.ty {
-                VarType::Enumeration(n) if self.enums_as_integer => {
-                    self.enums.iter().find(|e| e.name == n)
-                }
-                _ => None,
-            };
+            let as_integer = v.ty.enum_type(self.enums).filter(|_| self.enums_as_integer);
             let description = match as_integer {
                 Some(e) => integer_description(v.description, e),
                 None => v.description.to_owned(),

@@ -67,11 +67,9 @@ pub fn variable_table_markdown<M: CoSimModel>() -> String {
                 _ => String::new(),
             };
             // An enumeration's range is that of its items unless the table gives one.
-            let items = match v.ty {
-                VarType::Enumeration(t) => M::ENUMERATIONS.iter().find(|e| e.name == t),
-                _ => None,
-            };
-            let item_range = items.and_then(EnumType::value_range);
+            let item_range =
+                v.ty.enum_type(M::ENUMERATIONS)
+                    .and_then(EnumType::value_range);
             let range = match (
                 v.min.or(item_range.map(|r| f64::from(r.0))),
                 v.max.or(item_range.map(|r| f64::from(r.1))),

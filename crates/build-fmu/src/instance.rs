@@ -709,12 +709,7 @@ impl<M: CoSimModel> Instance<M> {
             let s = self.spec(Store::Integer, vr);
             let xf = f64::from(x);
             let mut ok = !(s.min.is_some_and(|lo| xf < lo) || s.max.is_some_and(|hi| xf > hi));
-            let items = match s.ty {
-                crate::variables::VarType::Enumeration(t) => {
-                    M::ENUMERATIONS.iter().find(|e| e.name == t)
-                }
-                _ => None,
-            };
+            let items = s.ty.enum_type(M::ENUMERATIONS);
             if let crate::variables::VarType::Enumeration(_) = s.ty {
                 ok &= items.is_some_and(|e| e.has_value(x));
             }

@@ -40,6 +40,15 @@ impl VarType {
             VarType::String => Store::String,
         }
     }
+
+    /// The declared type of an Enumeration among `enums` (`None` for the other types, or
+    /// when no type of that name is declared).
+    pub fn enum_type(self, enums: &[EnumType]) -> Option<&EnumType> {
+        match self {
+            VarType::Enumeration(t) => enums.iter().find(|e| e.name == t),
+            _ => None,
+        }
+    }
 }
 
 /// The four value-reference namespaces of FMI 2.0.
@@ -631,7 +640,7 @@ pub fn check_table(table: &[VarSpec]) -> Result<StoreSizes, TableError> {
 pub fn check_enums(table: &[VarSpec], enums: &[EnumType]) -> Result<(), TableError> {
     for v in table {
         if let VarType::Enumeration(t) = v.ty {
-            let Some(e) = enums.iter().find(|e| e.name == t) else {
+            let Some(e) = v.ty.enum_type(enums) else {
                 return Err(TableError(format!(
                     "variable `{}`: enumeration type `{t}` not declared",
                     v.name
